@@ -117,7 +117,7 @@ def _bad(kang, section, key, value):
 def test_bad_field_names_field_value_and_expectation(kang, section, key, value, error, field):
     with pytest.raises(error) as exc:
         design_from_dict(_bad(kang, section, key, value))
-    assert exc.value.field == field
+    assert exc.value.name == field
     assert str(exc.value).startswith(f"{field}: got ")
     assert "expected" in str(exc.value)
 

@@ -668,7 +668,7 @@ def test_rig_values_physics_rules_out_are_errors_naming_the_file_field(tmp_path,
     bad.write_text(text.replace(old, new))
     with pytest.raises(DesignError) as info:
         load_rig(bad)
-    assert info.value.field == path
+    assert info.value.name == path
     text = new.split("= ", 1)[1].strip().strip('"')
     shown = text if text[0] != "1" or " " in text else repr(float(text))  # TOML parsed a number
     assert shown in str(info.value)
@@ -702,7 +702,7 @@ def test_absurd_rig_names_the_field_not_the_time_step(design, rig):
     field that sets the step; a run that fails at the automatic step never advises time_step."""
     with pytest.raises(RangeError) as info:
         simulate_drop(design, rig.updated(tire_damping=1e12), sink_speed=2.0)
-    assert info.value.field == "rig.tire.damping"
+    assert info.value.name == "rig.tire.damping"
     assert "time_step" not in str(info.value)
     from mrshock.droptest import dynamics as dy
     from mrshock.droptest.result import raise_status
@@ -728,7 +728,7 @@ def test_trace_size_is_bounded_before_allocating(design, rig):
 def test_a_batch_too_long_blames_its_duration(design, rig):
     with pytest.raises(InputError) as info:
         simulate_drops(design, rig, sink_speed=[1.0, 2.0], duration=1e6)
-    assert info.value.field == "duration"
+    assert info.value.name == "duration"
 
 
 def test_simulate_drop_with_a_list_points_to_simulate_drops(design, rig):

@@ -76,7 +76,7 @@ def test_value_outside_hard_limits_is_refused(kang, section, key, value, field, 
     with pytest.raises(BoundsError) as exc:
         design_from_dict(_changed(kang, section, key, value))
     b = bound_for(field)
-    assert exc.value.field == field
+    assert exc.value.name == field
     assert str(exc.value).startswith(f"{field}: got {shown}, expected ")
     lo, hi = b.hard
     assert b.range_text(lo, hi) in str(exc.value) and b.reason in str(exc.value)
@@ -105,6 +105,34 @@ def test_curve_range_and_values_outside_hard_limits(kang):
     }
     with pytest.raises(BoundsError, match=r"^field\.field\[2\]: got '1e\+300 kA/m'"):
         design_from_dict(dict(data, field=table))
+
+
+def test_every_violation_lists_curve_values_and_keeps_refusing_after(kang):
+    """Within every_violation a polynomial over its range and a table's entries are reported
+    with the plain values; a curve recorded there is not remembered as passed."""
+    from mrshock.bounds import every_violation
+    from mrshock.errors import InvalidValuesError
+
+    data = design_to_dict(kang)
+    ys = dict(data["fluid"]["yield_stress"], coefficients=[166.3, 1e300])
+    table = {
+        "kind": "table",
+        "current_unit": "A",
+        "field_unit": "kA/m",
+        "current": [0, 1, 2e5],
+        "field": [0, 40, 1e300],
+    }
+    bad = dict(data, fluid=dict(data["fluid"], yield_stress=ys), field=table)
+    with pytest.raises(InvalidValuesError) as exc, every_violation():
+        design_from_dict(bad)
+    names = [e.name for e in exc.value.errors]
+    assert names == ["fluid.yield_stress.coefficients", "field.current[2]", "field.field[2]"]
+    assert str(exc.value).startswith("3 invalid values: fluid.yield_stress.coefficients: got ")
+    assert exc.value.name == names[0]
+    with pytest.raises(BoundsError, match=r"^fluid\.yield_stress\.coefficients"):
+        design_from_dict(bad)  # outside every_violation: raises, though just read within it
+    with every_violation():
+        assert design_from_dict(data) == kang  # a valid design reads as always
 
 
 def test_python_made_design_is_bounded_too(kang):
@@ -279,7 +307,7 @@ def test_model_is_finite_for_every_valid_design(d, v, i):
 def test_unbuildable_geometry_is_refused(kang, section, key, value, field, expected):
     with pytest.raises(GeometryError) as exc:
         design_from_dict(_changed(kang, section, key, value))
-    assert exc.value.field == field and expected in str(exc.value)
+    assert exc.value.name == field and expected in str(exc.value)
 
 
 def test_three_poles_take_two_coils(kang):
@@ -343,7 +371,7 @@ def test_absurd_velocity_is_refused_not_nan(kang):
 def test_missing_velocity_is_named_not_nan(kang):
     with pytest.raises(InputError) as exc:
         mrshock.pressure_drop(kang, None, 1)
-    assert exc.value.field == "stroke_velocity" and "nan" not in str(exc.value)
+    assert exc.value.name == "stroke_velocity" and "nan" not in str(exc.value)
     assert "None" in str(exc.value)
     with pytest.raises(InputError, match=r"^stroke_velocity\[1\]: got None"):
         mrshock.damping_force(kang, [1.0, None])
@@ -476,8 +504,31 @@ def test_check_reports_unbuildable_and_out_of_bounds(capsys, tmp_path, kang):
         assert err.startswith("error: geometry.piston_outer_diameter: got '80 mm'")
     assert not (tmp_path / "r").exists()
     path = _file(tmp_path, kang, "fluid", "density", "1e300 kg/m^3")
-    code, out, _ = run(capsys, "check", path)
-    assert code == 1 and out.startswith("[error] bounds: fluid.density: got '1e300 kg/m^3'")
+    code, out, err = run(capsys, "check", path)
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith("error: fluid.density: got '1e300 kg/m^3', expected ")
+
+
+def test_check_reports_every_invalid_value_on_one_line(capsys, tmp_path, kang):
+    """Issue 15: `check` names all values outside their hard limits, not only the first; one
+    line on stderr, exit 2, in the file's reading order, each with the file's own text."""
+    import tomli_w
+
+    data = _changed(kang, "geometry", "orifice_gap", "-2 mm")
+    data["fluid"] = dict(data["fluid"], density="1e300 kg/m^3")
+    data["losses"] = dict(data["losses"], friction_factor_reynolds=0.0)
+    path = tmp_path / "d.toml"
+    path.write_text(tomli_w.dumps(data))
+    for extra in ([], ["--temperature", "40 degC"]):
+        code, out, err = run(capsys, "check", str(path), *extra)
+        assert code == 2 and out == "" and err.count("\n") == 1, err
+        assert err.startswith(
+            "error: 3 invalid values: geometry.orifice_gap: got '-2 mm', expected "
+        )
+        names = re.findall(r"(?:: |; )([a-z_.]+): got ", err)
+        assert names == ["geometry.orifice_gap", "fluid.density", "losses.friction_factor_reynolds"]
+    with pytest.raises(BoundsError, match=r"^geometry\.orifice_gap: got '-2 mm'"):
+        mrshock.load_design(str(path))  # the loader itself still stops at the first
 
 
 def test_check_warns_of_unusual_values(capsys, tmp_path, kang):
@@ -495,3 +546,11 @@ def test_check_of_a_rig_file(capsys):
 def test_design_show_has_no_float_noise(capsys):
     code, out, _ = run(capsys, "design", "show", "kang2021")
     assert code == 0 and 'orifice_diameter = "43.75 mm"' in out and "0000000" not in out
+
+
+def test_error_label_is_called_name_not_field():
+    """Issue 15 item 7: the label of the input at fault is ``name``, so that it does not read as
+    ``Design.field`` (the magnetic field)."""
+    err = DesignError(name="field.kind", value="magic", expected="one of ['circuit', 'fem']")
+    assert err.name == "field.kind" and not hasattr(err, "field")
+    assert str(err) == "field.kind: got 'magic', expected one of ['circuit', 'fem']"

@@ -15,10 +15,15 @@ range (both SI), and the reasons for them.
 Sections added to the design file add their rows here. Paths with an index (``pole_lengths[2]``,
 ``field[3]``) and curve ranges (``field_range``) share the row of the list they belong to
 (``pole_lengths``, ``field``): see :func:`bound_for`.
+
+A design file reader stops at the first value outside its hard limits; within
+:func:`every_violation` it goes on and all of them are reported together (``mrshock check``).
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import functools
 import math
 import re
@@ -26,7 +31,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import BoundsError, DesignError
+from .errors import BoundsError, DesignError, InvalidValuesError, MrshockError
+
+#: The violations recorded within :func:`every_violation` (None outside it: they raise).
+_VIOLATIONS: contextvars.ContextVar[list[MrshockError] | None] = contextvars.ContextVar(
+    "bound_violations", default=None
+)
 
 
 @dataclass(frozen=True)
@@ -227,21 +237,65 @@ def check_hard(field: str, value: object, text: str | None = None) -> float:
     """``value`` [SI] if a finite number within the field's hard limits, else DesignError.
 
     The error names ``field`` (the file's path), the user's own ``text`` (e.g. ``"-2 mm"``; the
-    value in the row's unit if not given) and the range expected with its reason.
+    value in the row's unit if not given) and the range expected with its reason. Within
+    :func:`every_violation` the error is recorded instead and the value returned clipped to the
+    hard limits (a non-finite one as the lower end of the plausible range), so reading goes on.
     """
     b = bound_for(field)
     ok = isinstance(value, (int, float, np.floating, np.integer)) and not isinstance(value, bool)
     if not ok or not math.isfinite(value):
         unit = f" in {b.unit}" if b.unit else ""
-        raise DesignError(field, value if text is None else text, f"a finite number{unit}")
+        error = DesignError(field, value if text is None else text, f"a finite number{unit}")
+        return _refuse(error, b.plausible[0])
     lo, hi = b.hard
     if not lo <= value <= hi:
-        raise BoundsError(
+        error = BoundsError(
             field,
             b.text(value) if text is None else text,
             f"{b.range_text(lo, hi)} ({b.reason})",
         )
+        return _refuse(error, min(max(value, lo), hi))
     return value
+
+
+def _refuse(error: MrshockError, instead: float) -> float:
+    """Raise ``error``, or within :func:`every_violation` record it and return ``instead``."""
+    found = _VIOLATIONS.get()
+    if found is None:
+        raise error
+    if all(e.name != error.name for e in found):
+        found.append(error)
+    return instead
+
+
+@contextlib.contextmanager
+def every_violation():
+    """Within this context, the design values outside their hard limits are all collected.
+
+    :func:`check_hard` and :func:`check_curve` record each violation and let reading go on (with
+    the value clipped to its limits); on leaving, one violation is raised as it is, several as
+    one :class:`~mrshock.errors.InvalidValuesError` listing them in reading order. An error
+    raised after a violation (a geometry that does not fit, which the clipped values may cause)
+    is not listed: it is chained as the cause, and shows once the values are mended.
+
+    Raises
+    ------
+    BoundsError, DesignError, InvalidValuesError
+        The values outside their hard limits (or non-finite), if any.
+    """
+    found: list[MrshockError] = []
+    token = _VIOLATIONS.set(found)
+    after = None
+    try:
+        yield
+    except Exception as exc:
+        if not found:
+            raise
+        after = exc
+    finally:
+        _VIOLATIONS.reset(token)
+    if found:
+        raise (found[0] if len(found) == 1 else InvalidValuesError(found)) from after
 
 
 def unusual(field: str, value: float) -> str | None:
@@ -253,7 +307,6 @@ def unusual(field: str, value: float) -> str | None:
     return f"{field} = {b.text(value)} is outside the usual {b.range_text(lo, hi)} ({b.usual})"
 
 
-@functools.lru_cache(maxsize=64)
 def check_curve(curve, field: str, x_name: str, y_name: str) -> None:
     """Hard limits of a property curve: its range (or table x) and its values over the range.
 
@@ -261,8 +314,16 @@ def check_curve(curve, field: str, x_name: str, y_name: str) -> None:
     ``y_name`` its quantities there (``"field"``, ``"stress"``). Runs before the curve is
     evaluated anywhere else, so a range of 1e300 kA/m or coefficients of 1e300 are refused with
     their field's name instead of overflowing. Curves are immutable: a curve that passed is
-    remembered, so rebuilding a design (``Design.updated``, sweeps) does not check it again.
+    remembered, so rebuilding a design (``Design.updated``, sweeps) does not check it again
+    (within :func:`every_violation`, where violations are recorded, it is checked each time).
     """
+    if _VIOLATIONS.get() is None:
+        _check_curve_once(curve, field, x_name, y_name)
+    else:
+        _check_curve(curve, field, x_name, y_name)
+
+
+def _check_curve(curve, field: str, x_name: str, y_name: str) -> None:
     from .curves import PolynomialCurve
 
     polynomial = isinstance(curve, PolynomialCurve)
@@ -270,10 +331,13 @@ def check_curve(curve, field: str, x_name: str, y_name: str) -> None:
     def shown(value, scale, unit):
         return f"{value / scale:g} {unit}"
 
+    before = len(_VIOLATIONS.get() or ())
     xs = curve.x_range if polynomial else curve.x
     for j, x in enumerate(xs):
         path = f"{field}.{x_name}_range" if polynomial else f"{field}.{x_name}[{j}]"
         check_hard(path, float(x), shown(x, curve.x_scale, curve.x_unit))
+    if polynomial and len(_VIOLATIONS.get() or ()) > before:
+        return  # its values over a range outside the limits say nothing more
     y_bound = bound_for(f"{field}.{y_name}")
     if polynomial:
         # a polynomial's extremes over its range lie at the ends or where its derivative is zero
@@ -287,13 +351,17 @@ def check_curve(curve, field: str, x_name: str, y_name: str) -> None:
         bad = ~(np.isfinite(y) & (y >= lo) & (y <= hi))
         if np.any(bad):
             k = int(np.argmax(bad))
-            raise BoundsError(
+            error = BoundsError(
                 f"{field}.coefficients",
                 list(curve.coefficients),
                 f"a curve whose {y_name} stays within {y_bound.range_text(lo, hi)} over its range "
                 f"({y_bound.reason}); it reaches {shown(y[k], curve.y_scale, curve.y_unit)} at "
                 f"{shown(x[k], curve.x_scale, curve.x_unit)}",
             )
+            _refuse(error, 0.0)
     else:
         for j, y in enumerate(curve.y):
             check_hard(f"{field}.{y_name}[{j}]", float(y), shown(y, curve.y_scale, curve.y_unit))
+
+
+_check_curve_once = functools.lru_cache(maxsize=64)(_check_curve)

@@ -11,9 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .bounds import unusual
+from .bounds import every_violation, unusual
 from .design import as_design
-from .errors import BoundsError, GeometryError
+from .errors import GeometryError
 from .geometry import LAYER_FILL_FACTOR
 from .hydraulics import (
     LAMINAR_REYNOLDS_LIMIT,
@@ -92,10 +92,11 @@ def check_design(design, max_stroke_velocity: float = 2.5, max_current: float | 
     """Run all design checks for a duty of stroke velocities up to ``max_stroke_velocity`` [m/s]
     and currents up to ``max_current`` [A] (default: the top of the field curve's range).
 
-    ``design`` is a Design, a built-in name or a design file's path. A value outside its hard
-    limits (BoundsError) or geometry that cannot be built (GeometryError) gives an "error" finding
-    naming the field; other bad input (no such file, a drop-rig file, a bad unit, an unknown
-    field) raises DesignError as the loader does.
+    ``design`` is a Design, a built-in name or a design file's path. Geometry that cannot be
+    built (GeometryError) gives an "error" finding naming the field. Values outside their hard
+    limits raise, all of them at once (:func:`mrshock.bounds.every_violation`: BoundsError for
+    one, InvalidValuesError listing several); other bad input (no such file, a drop-rig file, a
+    bad unit, an unknown field) raises DesignError as the loader does.
 
     Where the fluid's ``temperature_dependence`` gives an ``operating_range``, the model and coil
     checks run again at both of its ends; their findings other than ``ok`` carry the temperature.
@@ -108,10 +109,10 @@ def check_design(design, max_stroke_velocity: float = 2.5, max_current: float | 
         coil limits (:func:`check_coil`).
     """
     try:
-        design = as_design(design)
-    except (BoundsError, GeometryError) as exc:
-        code = "geometry" if isinstance(exc, GeometryError) else "bounds"
-        return [Finding("error", code, str(exc))]
+        with every_violation():
+            design = as_design(design)
+    except GeometryError as exc:
+        return [Finding("error", "geometry", str(exc))]
     findings: list[Finding] = plausibility_findings(design)
     findings += _model_checks(design, max_stroke_velocity, max_current)
     findings += check_coil(design, max_current)

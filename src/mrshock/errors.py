@@ -16,19 +16,20 @@ class MrshockError(ValueError):
 
     Parameters
     ----------
-    field : str
-        Dotted name of the input at fault, e.g. ``"geometry.orifice_gap"``.
+    name : str
+        Dotted name of the input at fault (a design field, column or option), e.g.
+        ``"geometry.orifice_gap"``; kept as the attribute ``name``.
     value : object
         The value received (as the user wrote it, where possible).
     expected : str
         What would have been accepted, in words a designer understands.
     """
 
-    def __init__(self, field: str, value: object, expected: str):
-        self.field = field
+    def __init__(self, name: str, value: object, expected: str):
+        self.name = name
         self.value = value
         self.expected = expected
-        super().__init__(f"{field}: got {value!r}, expected {expected}")
+        super().__init__(f"{name}: got {value!r}, expected {expected}")
 
 
 class DesignError(MrshockError):
@@ -45,6 +46,24 @@ class BoundsError(DesignError):
 
 class GeometryError(DesignError):
     """Dimensions are individually valid but do not fit together."""
+
+
+class InvalidValuesError(DesignError):
+    """Several values of one design file are invalid (outside their hard limits, non-finite),
+    reported together.
+
+    Parameters
+    ----------
+    errors : sequence of MrshockError
+        One error per value, in reading order; kept as the tuple ``errors``. ``name``, ``value``
+        and ``expected`` are the first one's.
+    """
+
+    def __init__(self, errors):
+        self.errors = tuple(errors)
+        first = self.errors[0]
+        super().__init__(first.name, first.value, first.expected)
+        self.args = (f"{len(self.errors)} invalid values: " + "; ".join(map(str, self.errors)),)
 
 
 class RangeError(MrshockError):

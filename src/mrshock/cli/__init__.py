@@ -166,7 +166,7 @@ def main(argv: list[str] | None = None) -> int:
             warnings.showwarning = one_line
             code = app(args=args, prog_name="mrshock", standalone_mode=False)
     except MrshockError as exc:
-        print(f"error: {_one_line(_flag_names(str(exc), exc.field, args))}", file=sys.stderr)
+        print(f"error: {_one_line(_flag_names(str(exc), exc.name, args))}", file=sys.stderr)
         return 2
     except SolverError as exc:
         print(f"error: {_one_line(str(exc))}", file=sys.stderr)

@@ -139,12 +139,15 @@ def check(
     """Check a design: laminar flow, poles in developed flow, rebound block-up per current, fit
     ranges, geometry, coil limits (resistance, L/R, current density, steady wire temperature,
     supply current), and again at both ends of the fluid's operating temperature range if the
-    design gives one. Exit status 1 if any check is an error."""
+    design gives one. Exit status 1 if any check is an error; 2 (one line listing them all) if
+    values of the file lie outside their hard limits."""
+    from ..bounds import every_violation
     from ..checks import check_design
 
-    findings = check_design(
-        design if temperature is None else _design(design, temperature), max_velocity, max_current
-    )
+    if temperature is not None:
+        with every_violation():
+            design = _design(design, temperature)
+    findings = check_design(design, max_velocity, max_current)
     for f in findings:
         typer.echo(str(f))
     if any(f.severity == "error" for f in findings):

@@ -593,8 +593,8 @@ def rig_from_dict(data, origin: str = "rig") -> Rig:
     try:
         return Rig(name=str(name), description=str(data.get("description", "")), **values)
     except DesignError as exc:
-        if exc.field in texts:  # echo what the file says, not its SI value
-            raise DesignError(exc.field, texts[exc.field], exc.expected) from None
+        if exc.name in texts:  # echo what the file says, not its SI value
+            raise DesignError(exc.name, texts[exc.name], exc.expected) from None
         raise
 
 
