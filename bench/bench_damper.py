@@ -69,7 +69,7 @@ def main():
                 stroke=xx,
                 force=f + noise,
                 current=np.full(tt.size, current),
-                meta={"source": f"bench_{current:g}A.csv"},
+                source=f"bench_{current:g}A.csv",
             )
         )
     t_fit, _ = best_of(

@@ -54,7 +54,7 @@ def test_impact_energy_eq39_by_hand(kang):
     given (sidecar keys) on a trace that has not settled."""
     tr = synthetic_trace(kang, duration=0.3)
     assert impact_energy(tr)[0] is None and "not settled" in impact_energy(tr)[1]
-    tr.meta.update(sprung_equilibrium=0.2, stroke_equilibrium=0.15)
+    tr.sprung_equilibrium, tr.stroke_equilibrium = 0.2, 0.15
     value, how = impact_energy(tr, sink_speed=3.0)
     assert value == pytest.approx(245 * (1.9612 + 4.5) - 22.0635, rel=1e-12)
     assert "given static equilibrium" in how
@@ -112,7 +112,7 @@ def test_impact_energy_of_synthetic_trace(kang):
     an accelerometer with 0.2 m/s^2 white noise and 0.3 m/s^2 bias (the bias is removed; the
     noise integrates twice to a random walk of about 3 mm in z_1 over 1.5 s)."""
     tr = synthetic_trace(kang, duration=1.5, noise=Noise(accel=0.2, accel_bias=0.3), seed=2)
-    truth = tr.meta["truth"]
+    truth = tr.truth
     n = round(0.05 * tr.time.size)
     ref = impact_energy_eq39(
         230.0, 15.0, 3.0, truth["displacement_sprung"][-n:].mean(), truth["stroke"][-n:].mean()
@@ -120,10 +120,10 @@ def test_impact_energy_of_synthetic_trace(kang):
     value, how = impact_energy(tr)
     assert value == pytest.approx(ref, rel=1e-2)
     assert "accel_sprung" in how
-    tr.meta["displacement_sprung"] = truth["displacement_sprung"]
+    tr.displacement_sprung = truth["displacement_sprung"]
     value, how = impact_energy(tr)
     assert value == pytest.approx(ref, rel=1e-12) and "sprung displacement" in how
-    tr.meta.pop("sink_speed")
+    tr.sink_speed = None
     assert impact_energy(tr) == (
         None,
         "not computed: sink_speed not given (sidecar [meta] or options)",

@@ -117,7 +117,7 @@ def _damper_trace(design, current, mu, tau, rate=500.0, freq=1.0, amp=0.01, nois
         stroke=x,
         force=force + noise * rng.standard_normal(t.size),
         current=np.full(t.size, current),
-        meta={"source": f"synthetic_{current:g}A.csv", "notes": []},
+        source=f"synthetic_{current:g}A.csv",
     )
 
 
@@ -181,9 +181,9 @@ def test_every_measured_file_loads_and_its_quirks_pass():
     for f in files:
         tr = read_trace(f)
         assert tr.kind == "damper"
-        assert any("force offset" in n for n in tr.meta["notes"])
+        assert any("force offset" in n for n in tr.notes)
     raw = read_trace(DATA / "raw_10mm_2Hz_0A.csv")
-    assert 30 < raw.meta["force_offset"] < 70  # N, the accumulator's
+    assert 30 < raw.force_offset < 70  # N, the accumulator's
 
 
 def _fit_measured(pattern, baselines):

@@ -38,7 +38,7 @@ def test_header_units_are_converted_to_si(tmp_path):
     np.testing.assert_allclose(tr.time, t, rtol=1e-12)
     np.testing.assert_allclose(tr.stroke, s, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(tr.pressure_drop, p1 - p2, rtol=1e-9, atol=1e-6)
-    assert tr.meta["columns"]["stroke"] == "s [mm]" and tr.meta["units"]["p1"] == "bar"
+    assert tr.file_columns["stroke"] == "s [mm]" and tr.file_units["p1"] == "bar"
 
 
 def test_mapping_and_units_from_options_override_sidecar(tmp_path):
@@ -51,7 +51,9 @@ def test_mapping_and_units_from_options_override_sidecar(tmp_path):
     tr = read_trace(path, units="stroke=mm")  # the option wins over the sidecar's cm
     np.testing.assert_allclose(tr.stroke, s, atol=1e-15)
     np.testing.assert_allclose(tr.pressure_drop, p1 - p2, rtol=1e-9, atol=1e-6)
-    assert tr.meta["sprung_mass"] == 230.0 and tr.meta["sink_speed"] == pytest.approx(3.0)
+    # issue 15: the sidecar's test data are typed Trace fields in SI, not entries of a dict
+    assert tr.sprung_mass == 230.0 and tr.sink_speed == pytest.approx(3.0)
+    assert tr.unsprung_mass is None and tr.meta == {}
     tr = read_trace(
         path,
         columns="time=t_s,stroke=wire",
@@ -78,7 +80,7 @@ def test_two_displacements_give_the_stroke(tmp_path):
     )
     tr = read_trace(path)
     np.testing.assert_allclose(tr.stroke, s, atol=1e-12)
-    np.testing.assert_allclose(tr.meta["displacement_sprung"], zu + s)
+    np.testing.assert_allclose(tr.displacement_sprung, zu + s)
 
 
 def test_write_read_round_trip_csv_and_parquet(tmp_path):
@@ -99,7 +101,7 @@ def test_write_read_round_trip_csv_and_parquet(tmp_path):
         back = read_trace(path)
         for k in ("time", "stroke", "p1", "p2", "accel_sprung", "accel_unsprung", "current"):
             np.testing.assert_allclose(getattr(back, k), getattr(tr, k), rtol=1e-6, atol=1e-9)
-        assert back.meta["unsprung_mass"] == 15.0
+        assert back.unsprung_mass == 15.0 and back.sprung_mass == 230.0
 
 
 @pytest.mark.parametrize(
@@ -218,9 +220,9 @@ def test_damper_test_force_column_and_offset(tmp_path):
     tr = read_trace(path)
     assert tr.kind == "damper" and tr.pressure_drop is None
     np.testing.assert_allclose(tr.stroke, x, atol=1e-15)
-    assert tr.meta["force_offset"] == pytest.approx(np.mean(f), rel=1e-9)
+    assert tr.force_offset == pytest.approx(np.mean(f), rel=1e-9)
     np.testing.assert_allclose(tr.force, f - np.mean(f), atol=1e-9)
-    assert "the mean" in tr.meta["notes"][0]
+    assert "the mean" in tr.notes[0]
     given = read_trace(path, force_offset="50 N")
     np.testing.assert_allclose(given.force, f - 50.0, atol=1e-9)
     assert read_trace(path, force_offset="none").force.mean() == pytest.approx(np.mean(f))
@@ -239,7 +241,7 @@ def test_rounded_time_is_named_and_rebuilt_from_the_sample_rate(tmp_path):
         read_trace(path)
     tr = read_trace(path, sample_rate=200.0)
     np.testing.assert_allclose(tr.time, t, atol=1e-12)
-    assert any("rebuilt from the stated sample rate 200 Hz" in n for n in tr.meta["notes"])
+    assert any("rebuilt from the stated sample rate 200 Hz" in n for n in tr.notes)
     with pytest.raises(InputError, match="sample_rate"):
         read_trace(path, sample_rate=180.0)
 

@@ -423,9 +423,7 @@ def identify(
         message=str(sol.message),
         losses=losses,
         **fitted,
-        names=tuple(
-            tr.meta.get("name") or _stem(tr.meta.get("source"), j) for j, tr in enumerate(traces)
-        ),
+        names=tuple(tr.name or _stem(tr.source, j) for j, tr in enumerate(traces)),
         ci_bootstrap=boot,
         on_bound=on_bound,
         findings=findings,
@@ -443,7 +441,7 @@ def traces_of_kind(traces, kind: str, expected: str) -> list:
         raise InputError("traces", traces, f"at least one trace: {expected}")
     for j, tr in enumerate(traces):
         if tr.kind != kind:
-            raise InputError(f"trace {tr.meta.get('source', j)}", f"a {tr.kind} test", expected)
+            raise InputError(f"trace {tr.source or j}", f"a {tr.kind} test", expected)
     return traces
 
 
@@ -719,7 +717,7 @@ def identify_rig(
     """Fit rig parameters so that the drop simulator reproduces measured traces.
 
     Each trace is simulated (:func:`mrshock.droptest.simulate_drop`) from its sink speed
-    (``sink_speeds`` or ``trace.meta["sink_speed"]``) at its median current for its duration; the
+    (``sink_speeds`` or ``trace.sink_speed``) at its median current for its duration; the
     residuals are the simulated minus measured stroke over ``stroke_scale`` [m] and pressure drop
     over ``pressure_scale`` [Pa] (default 1 % of each measured range), at the measured samples.
     Confidence intervals as :func:`identify` with ``correlation="ar1"``.
@@ -760,7 +758,7 @@ def identify_rig(
             raise InputError("params", p, f"a numeric rig field, one of {numeric}")
     speeds = []
     for j, tr in enumerate(traces):
-        v0 = sink_speeds[j] if sink_speeds is not None else tr.meta.get("sink_speed")
+        v0 = sink_speeds[j] if sink_speeds is not None else tr.sink_speed
         if v0 is None:
             raise InputError(
                 f"trace {j} sink_speed",

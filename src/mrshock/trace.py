@@ -25,6 +25,28 @@ current        A       coil current (optional; 0 A when absent)
 stroke_velocity m/s    where known (simulation truth, or a damper test's velocity column);
                        measured drop traces estimate it
 ============== ======= ==========================================================================
+
+Test data beside the columns (all optional; None when not known), SI:
+
+=================== ======= =====================================================================
+name                unit    meaning
+=================== ======= =====================================================================
+name                        test name (default in reports: the source file's stem)
+source                      where the trace comes from: a file path or the generator
+file_columns                signal -> the file column it was read from (read traces)
+file_units                  signal -> the unit of that file column (read traces)
+notes                       what was changed on reading (rebuilt time, removed force offset)
+force_offset        N       force removed from a damper test's measured force
+sprung_mass         kg      test sprung mass (a sidecar's ``[meta]``)
+unsprung_mass       kg      test unsprung mass
+sink_speed          m/s     touchdown sink speed
+sprung_equilibrium  m       sprung travel from touchdown to static equilibrium (for Eq 39)
+stroke_equilibrium  m       stroke at static equilibrium
+displacement_sprung m       measured sprung-mass displacement, downward positive (an array of the
+                            columns' length, e.g. a laser sensor as the paper's)
+truth                       the exact, noise-free signals of a synthetic trace, by name [SI]
+meta                        free-form extra data (the simulation's design, rig, seed, sensors)
+=================== ======= =====================================================================
 """
 
 from __future__ import annotations
@@ -50,7 +72,7 @@ COLUMNS = {
 
 @dataclass
 class Trace:
-    """Time series of one test (see the module docstring for the columns)."""
+    """Time series of one test and its test data (see the module docstring for both tables)."""
 
     time: np.ndarray
     stroke: np.ndarray
@@ -62,6 +84,19 @@ class Trace:
     current: np.ndarray | None = None
     stroke_velocity: np.ndarray | None = None
     force: np.ndarray | None = None
+    name: str | None = None
+    source: str | None = None
+    file_columns: dict[str, str] | None = None
+    file_units: dict[str, str] | None = None
+    notes: list[str] = field(default_factory=list)
+    force_offset: float | None = None
+    sprung_mass: float | None = None
+    unsprung_mass: float | None = None
+    sink_speed: float | None = None
+    sprung_equilibrium: float | None = None
+    stroke_equilibrium: float | None = None
+    displacement_sprung: np.ndarray | None = None
+    truth: dict[str, np.ndarray] | None = None
     meta: dict = field(default_factory=dict)
 
     @property

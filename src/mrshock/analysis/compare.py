@@ -170,12 +170,12 @@ def impact_energy(
     :func:`mrshock.droptest.impact_energy_eq39` (g = 9.806 m/s^2 as the paper sets).
 
     The trace starts at touchdown. Masses and sink speed z1_dot come from the arguments or
-    ``trace.meta`` (``sprung_mass``, ``unsprung_mass``, ``sink_speed``, e.g. from a sidecar). The
-    static-equilibrium displacements from touchdown, z_1,eq and s_eq, come from
-    ``meta["sprung_equilibrium"]`` and ``meta["stroke_equilibrium"]`` when given (a static
-    measurement on the rig), else from the end of the trace (means over its last ``settle``
-    fraction; the trace must have settled there: stroke still within 2 % of its peak). There the
-    sprung travel is ``meta["displacement_sprung"]`` when read (a laser sensor, as the paper), else
+    the trace (``sprung_mass``, ``unsprung_mass``, ``sink_speed``, e.g. from a sidecar). The
+    static-equilibrium displacements from touchdown, z_1,eq and s_eq, come from the trace's
+    ``sprung_equilibrium`` and ``stroke_equilibrium`` when given (a static measurement on the
+    rig), else from the end of the trace (means over its last ``settle`` fraction; the trace must
+    have settled there: stroke still within 2 % of its peak). There the sprung travel is the
+    trace's ``displacement_sprung`` when read (a laser sensor, as the paper), else
     ``accel_sprung`` (kinematic, upward positive) integrated twice from -z1_dot, with a constant
     accelerometer bias removed so that the sprung mass is at rest at the end. White accelerometer
     noise sigma_a integrates to a random walk of about sigma_a sqrt(dt) T^1.5 / sqrt(3) in z_1.
@@ -189,17 +189,16 @@ def impact_energy(
 
     from ..droptest import impact_energy_eq39
 
-    meta = trace.meta
-    ms = sprung_mass if sprung_mass is not None else meta.get("sprung_mass")
-    mu = unsprung_mass if unsprung_mass is not None else meta.get("unsprung_mass")
-    v0 = sink_speed if sink_speed is not None else meta.get("sink_speed")
+    ms = sprung_mass if sprung_mass is not None else trace.sprung_mass
+    mu = unsprung_mass if unsprung_mass is not None else trace.unsprung_mass
+    v0 = sink_speed if sink_speed is not None else trace.sink_speed
     missing = [
         n for n, x in (("sprung_mass", ms), ("unsprung_mass", mu), ("sink_speed", v0)) if x is None
     ]
     if missing:
         return None, f"not computed: {', '.join(missing)} not given (sidecar [meta] or options)"
-    if "sprung_equilibrium" in meta and "stroke_equilibrium" in meta:
-        z1_eq, s_eq = meta["sprung_equilibrium"], meta["stroke_equilibrium"]
+    if trace.sprung_equilibrium is not None and trace.stroke_equilibrium is not None:
+        z1_eq, s_eq = trace.sprung_equilibrium, trace.stroke_equilibrium
         how = "Eq 39 with the given static equilibrium"
         return float(impact_energy_eq39(ms, mu, v0, z1_eq, s_eq, g)), how
     n_end = max(2, round(settle * trace.time.size))
@@ -209,7 +208,7 @@ def impact_energy(
             f"not computed: the trace has not settled (stroke varies {np.ptp(end) * 1e3:.3g} mm "
             "over its end); give sprung_equilibrium and stroke_equilibrium in the sidecar [meta]"
         )
-    z1 = meta.get("displacement_sprung")
+    z1 = trace.displacement_sprung
     how = "Eq 39, z_1 from the sprung displacement"
     if z1 is None:
         if trace.accel_sprung is None:
@@ -331,9 +330,9 @@ def compare(
     current : float, optional
         Coil current [A] for the model; default the trace's current column (0 A when absent).
     name : str, optional
-        Test name; default ``trace.meta["name"]``, else the trace's source file stem.
+        Test name; default ``trace.name``, else the trace's source file stem.
     sprung_mass, unsprung_mass, sink_speed : float, optional
-        For the impact energy (Eq 39), overriding ``trace.meta``.
+        For the impact energy (Eq 39), overriding the trace's own.
 
     Returns
     -------
@@ -402,7 +401,7 @@ def compare(
             (
                 "error",
                 "energy",
-                f"{trace.meta.get('name') or name or 'trace'}: dissipated {measured_energy:.4g} J "
+                f"{trace.name or name or 'trace'}: dissipated {measured_energy:.4g} J "
                 f"exceeds the impact energy {ie:.4g} J (Eq 39): a unit slip in the pressure or "
                 "stroke columns, or wrong masses or sink speed",
             )
@@ -412,8 +411,8 @@ def compare(
             ("error", "energy", f"impact energy {ie:.4g} J is not positive (masses, sink speed?)")
         )
     if name is None:
-        src = trace.meta.get("source")
-        name = trace.meta.get("name") or (Path(src).stem if src else "trace")
+        src = trace.source
+        name = trace.name or (Path(src).stem if src else "trace")
     return Comparison(
         name=name,
         current=float(np.median(i)),

@@ -553,9 +553,7 @@ def identify_damper(
         v = estimate_velocity(tr, velocity_method, **(velocity_options or {}))
         mask = _window_mask(v, wins)
         if mask.sum() < 10:
-            raise InputError(
-                "windows", f"{int(mask.sum())} samples of {tr.meta.get('source')}", "10 or more"
-            )
+            raise InputError("windows", f"{int(mask.sum())} samples of {tr.source}", "10 or more")
         current = float(np.median(tr.current)) if tr.current is not None else 0.0
         name = _test_name(tr, j)
         series.append(
@@ -673,7 +671,7 @@ def identify_damper(
                 for b in chosen:
                     row[f"rms [% of peak], {b}"] = 100 * base[b]["rms [N]"] / peak
             rows.append(row)
-    notes = sorted({n for s in series for n in s["trace"].meta.get("notes", [])})
+    notes = sorted({n for s in series for n in s["trace"].notes})
     curves = {}
     if grouping == "current" and len(fits) > 1:
         for p in names:
@@ -773,8 +771,8 @@ def equivalent_valve(design, plastic_viscosity, yield_stress, gaps, fluid=None) 
 def _test_name(trace, j: int = 0) -> str:
     from pathlib import Path
 
-    src = trace.meta.get("source")
-    return trace.meta.get("name") or (Path(src).stem if src else f"test {j}")
+    src = trace.source
+    return trace.name or (Path(src).stem if src else f"test {j}")
 
 
 def _window_mask(v, windows) -> np.ndarray:
@@ -813,7 +811,7 @@ def compare_damper(
     from .velocity import estimate_velocity
 
     if trace.kind != "damper":
-        raise InputError("trace", trace.meta.get("source"), "a damper test (a force column)")
+        raise InputError("trace", trace.source, "a damper test (a force column)")
     v = estimate_velocity(trace, velocity_method, **(velocity_options or {}))
     current = float(np.median(trace.current)) if trace.current is not None else 0.0
     model = model_force(design, v, current, valve, losses, gas_pressure=gas_pressure)
@@ -844,8 +842,8 @@ def compare_damper(
         "rms_error [N]": rms,
         "rms_error [% of peak]": 100 * rms / peak,
         "dissipated_per_cycle [J]": energy,
-        "force_offset [N]": trace.meta.get("force_offset", 0.0),
-        "notes": list(trace.meta.get("notes", [])),
+        "force_offset [N]": trace.force_offset or 0.0,
+        "notes": list(trace.notes),
         "series": {"trace": trace, "v": v, "model": model, "current": current},
     }
 
@@ -863,7 +861,7 @@ def plot_damper(series, path, title: str):
         tests = [s for s in series if round(s["current"], 6) == c]
         for k, s in enumerate(tests):
             tr = s["trace"]
-            name = tr.meta.get("name") or _test_name(tr, k)
+            name = tr.name or _test_name(tr, k)
             for ax, x in ((row[0], tr.stroke * 1e3), (row[1], s["v"] * 1e3)):
                 ax.plot(x, tr.force, color=colors[k % 10], lw=2.2, alpha=0.45, label=name)
                 ax.plot(

@@ -39,7 +39,7 @@ test's first compression, a damper test's cycle).
 
 A damper test's force offset (the accumulator's gas force, a load-cell zero) is removed by
 ``force_offset`` (``"mean"``, the default; ``"none"``; or a force such as ``"52 N"``); what was
-removed is stated in ``Trace.meta["force_offset"]`` [N] and in ``meta["notes"]``.
+removed is stated in ``Trace.force_offset`` [N] and in ``Trace.notes``.
 """
 
 from __future__ import annotations
@@ -92,7 +92,7 @@ ALIASES = {
     "load": "force",
 }
 
-#: Sidecar ``[meta]`` keys and their dimensions (stored in ``Trace.meta`` in SI).
+#: Sidecar ``[meta]`` keys and their dimensions (read into the Trace fields of the same names, SI).
 META = {
     "sprung_mass": "mass",
     "unsprung_mass": "mass",
@@ -525,7 +525,7 @@ def read_trace(
         Drop tests: minimum samples between stroke onset and peak (the sample-rate check).
     sample_rate : float, optional
         Sample rate [Hz] to rebuild a rounded time column from (:func:`repair_time`); the note in
-        ``meta["notes"]`` says how.
+        ``Trace.notes`` says how.
     force_offset : {"mean", "none"} or str or float
         Damper tests: the offset force removed from the measured force (accumulator gas force,
         load-cell zero): the mean (default), none, or a force ("52 N").
@@ -535,10 +535,10 @@ def read_trace(
     Returns
     -------
     Trace
-        ``kind`` "drop" (pressures) or "damper" (force). ``meta`` holds ``source``, ``columns``
-        (signal -> file column), ``units``, ``notes`` (what was changed on reading: rebuilt time,
-        removed force offset), any sidecar ``[meta]`` quantities in SI (``sprung_mass`` [kg],
-        ``unsprung_mass`` [kg], ``sink_speed`` [m/s], ``sprung_equilibrium``,
+        ``kind`` "drop" (pressures) or "damper" (force), with ``source``, ``file_columns``
+        (signal -> file column), ``file_units``, ``notes`` (what was changed on reading: rebuilt
+        time, removed force offset), any sidecar ``[meta]`` quantities in SI (``sprung_mass``
+        [kg], ``unsprung_mass`` [kg], ``sink_speed`` [m/s], ``sprung_equilibrium``,
         ``stroke_equilibrium`` [m]), ``force_offset`` [N] for damper tests and, when read,
         ``displacement_sprung`` [m].
 
@@ -600,30 +600,22 @@ def read_trace(
     check_time(data["time"], repr(resolved["time"][0]))
     if "stroke" not in data:
         data["stroke"] = data["displacement_sprung"] - data["displacement_unsprung"]
-    meta = {
-        "source": str(path),
-        "columns": {k: v[0] for k, v in resolved.items()},
-        "units": {k: v[1] for k, v in resolved.items()},
-        **side["meta"],
-    }
+    test_data = side["meta"]
     for key in ("sprung_mass", "unsprung_mass"):
-        if key in meta and not meta[key] > 0:
+        if key in test_data and not test_data[key] > 0:
             raise InputError(
-                f"sidecar {side_path.name} meta.{key}", f"{meta[key]:g} kg", "a positive mass"
+                f"sidecar {side_path.name} meta.{key}", f"{test_data[key]:g} kg", "a positive mass"
             )
+    offset = None
     if damper:
         check_cycle_rate(data["time"], data["stroke"], min_cycle_samples)
         offset, note = _force_offset(data["force"], force_offset)
         data["force"] = data["force"] - offset
-        meta["force_offset"] = offset
         notes.append(note)
     else:
         if "pressure_drop" not in data:
             data["pressure_drop"] = data["p1"] - data["p2"]
         check_sample_rate(data["time"], data["stroke"], min_event_samples)
-    meta["notes"] = notes
-    if "displacement_sprung" in data:
-        meta["displacement_sprung"] = data["displacement_sprung"]
     return Trace(
         time=data["time"],
         stroke=data["stroke"],
@@ -635,7 +627,13 @@ def read_trace(
         current=data.get("current"),
         stroke_velocity=data.get("stroke_velocity"),
         force=data.get("force"),
-        meta=meta,
+        source=str(path),
+        file_columns={k: v[0] for k, v in resolved.items()},
+        file_units={k: v[1] for k, v in resolved.items()},
+        notes=notes,
+        force_offset=offset,
+        displacement_sprung=data.get("displacement_sprung"),
+        **test_data,
     )
 
 

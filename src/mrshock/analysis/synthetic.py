@@ -172,7 +172,7 @@ def synthetic_trace(
     pressure_model=None,
     pressure_lag: float = 0.0,
 ) -> Trace:
-    """A trace with exact ``stroke_velocity`` and ``meta["truth"]`` (noise-free signals).
+    """A trace with exact ``stroke_velocity`` and ``truth`` (noise-free signals).
 
     Pressure channels: p2 is a constant 1 MPa plus noise, p1 = p2 + dP(model) plus noise; the
     pressure drop column is p1 - p2 (so its noise is sqrt(2) x ``noise.pressure``). The model is
@@ -206,13 +206,6 @@ def synthetic_trace(
         "displacement_sprung": zu + s,
         "displacement_unsprung": zu,
     }
-    meta = {
-        "source": "synthetic",
-        "sprung_mass": sprung_mass,
-        "unsprung_mass": unsprung_mass,
-        "sink_speed": sink_speed,
-        "truth": truth,
-    }
     return Trace(
         time=t,
         stroke=noisy(s, noise.stroke),
@@ -223,5 +216,9 @@ def synthetic_trace(
         accel_unsprung=noisy(acc_u, noise.accel, -noise.accel_bias),
         current=np.full(n, float(current)),
         stroke_velocity=v,
-        meta=meta,
+        source="synthetic",
+        sprung_mass=sprung_mass,
+        unsprung_mass=unsprung_mass,
+        sink_speed=sink_speed,
+        truth=truth,
     )

@@ -437,7 +437,7 @@ def fit(
             "all files, RMS [% of peak]: "
             + ", ".join(f"{k.split(', ', 1)[1]} {v:.2f}" for k, v in total.items())
         )
-        offsets = [t.meta.get("force_offset", 0.0) for t in trs]
+        offsets = [t.force_offset or 0.0 for t in trs]
         typer.echo(
             f"force offset removed on reading ({force_offset}): "
             f"{min(offsets):.4g} to {max(offsets):.4g} N"

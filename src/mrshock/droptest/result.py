@@ -67,12 +67,17 @@ class DropResult(Result):
             accel_unsprung=-c("unsprung_acceleration"),
             current=c("current"),
             stroke_velocity=c("stroke_velocity"),
+            source="mrshock.droptest simulation",
+            sink_speed=self.conditions.get("sink_speed"),
             meta={
-                "source": "mrshock.droptest simulation",
                 "design": self.design.name,
                 "rig": self.rig.name,
                 "pressure": "gauge",
-                **{k: v for k, v in self.conditions.items() if isinstance(v, (int, float, str))},
+                **{
+                    k: v
+                    for k, v in self.conditions.items()
+                    if isinstance(v, (int, float, str)) and k != "sink_speed"
+                },
             },
         )
 

@@ -87,8 +87,8 @@ def measure(result, sensors: SensorSet | None = None, seed: int | None = 0):
     -------
     mrshock.trace.Trace
         time, stroke, p1, p2, pressure_drop (= p1 - p2 as measured), accelerations (upward
-        positive), current; ``meta`` names the sensors and the seed. No stroke velocity (a DAQ
-        does not measure it).
+        positive), current, the run's ``sink_speed``; ``meta`` names the sensors and the seed. No
+        stroke velocity (a DAQ does not measure it).
     """
     from ..trace import Trace
 
@@ -123,9 +123,10 @@ def measure(result, sensors: SensorSet | None = None, seed: int | None = 0):
         accel_sprung=channel("accel_sprung"),
         accel_unsprung=channel("accel_unsprung"),
         current=np.interp(ts, t, truth.current),
+        source="mrshock.droptest.measure (synthetic DAQ)",
+        sink_speed=truth.sink_speed,
         meta={
             **truth.meta,
-            "source": "mrshock.droptest.measure (synthetic DAQ)",
             "seed": seed,
             "sensors": repr(sensors),
         },
