@@ -192,3 +192,57 @@ def test_sweep_figure_colours_do_not_repeat_beyond_ten_series(kang, monkeypatch,
     (fig,) = figures
     colours = {tuple(np.round(ln.get_color(), 6)) for ln in fig.axes[0].get_lines()}
     assert len(colours) == 13
+
+
+def test_sweep_figure_shows_a_temperature_in_degc(kang, monkeypatch, tmp_path):
+    """A varied temperature is drawn on the Celsius scale it was given in (an offset unit:
+    -20 degC is 253.15 K), on the x axis and in the legend; in kelvin if given in K."""
+    from mrshock.explore import plot_sweep, variation_unit
+
+    text = "fluid.temperature=-20,25,60 degC"
+    table = sweep(
+        kang, dict([parse_variation(text), parse_variation("geometry.orifice_gap=2,3 mm")])
+    )
+    assert table["fluid.temperature [K]"].to_numpy()[:3] == pytest.approx([253.15, 253.15, 298.15])
+    figures = _captured_figure(monkeypatch)
+    plot_sweep(table, "fluid.temperature", "coil_power", tmp_path / "t.png")
+    plot_sweep(table, "geometry.orifice_gap", "coil_power", tmp_path / "g.png")
+    text_k = "fluid.temperature=253.15,298.15,333.15 K"
+    plot_sweep(
+        table, "fluid.temperature", "coil_power", tmp_path / "k.png", units=[variation_unit(text_k)]
+    )
+    by_t, by_gap, in_k = (fig.axes[0] for fig in figures)
+    assert by_t.get_xlabel() == "fluid.temperature [degC]"
+    np.testing.assert_allclose(by_t.get_lines()[0].get_xdata(), [-20, 25, 60], atol=1e-9)
+    labels = [t.get_text() for t in by_gap.get_legend().get_texts()]
+    assert labels == ["temperature = -20 degC", "temperature = 25 degC", "temperature = 60 degC"]
+    assert in_k.get_xlabel() == "fluid.temperature [K]"
+    np.testing.assert_allclose(in_k.get_lines()[0].get_xdata(), [253.15, 298.15, 333.15])
+
+
+def test_variable_fields_are_the_bounded_design_values(kang):
+    """Every one-number design value with a bound row can be varied, in its bound's dimension and
+    unit; e.g. the coil's height and the duct's f*Re, which the explore table once left out."""
+    from mrshock.bounds import BOUNDS
+    from mrshock.explore import VARIABLE_FIELDS
+
+    for b in BOUNDS:
+        if b.field == "geometry.pole_lengths" or b.field.startswith(("fluid.yield_", "field.")):
+            continue  # a list and curves
+        path = "geometry." + b.field if b.field.startswith("coil.") else b.field
+        dimension, unit = VARIABLE_FIELDS[path]
+        assert dimension == b.dimension and unit in (b.unit, "")
+    table = sweep(
+        kang,
+        dict(
+            [
+                parse_variation("geometry.coil.height=3.8,4 mm"),
+                parse_variation("losses.friction_factor_reynolds=60,96"),
+            ]
+        ),
+    )
+    assert (table["error"] == "").all() and len(table) == 4
+    off = table["off_state_force [N]"].to_numpy()
+    assert off[1] > off[0] and off[3] > off[2]  # more friction, more force (Eq 10)
+    heights = table["geometry.coil.height [m]"].to_numpy()
+    assert heights == pytest.approx([3.8e-3, 3.8e-3, 4e-3, 4e-3])

@@ -21,26 +21,39 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from ._figures import colormap, new_figure, save_figure
+from .bounds import BOUNDS
 from .checks import SEVERITIES, block_up_velocity, check_design
 from .errors import InputError, MrshockError, SolverError
-from .geometry import LENGTH_FIELDS
 from .hydraulics import entry_length, reynolds_number
 from .inputs import finite_array
 from .valve import damping_force
 
-#: Dimension and display unit of the fields that can be varied (dotted design paths).
+#: Bounded design values that are not one number (lists and curves): not varied by a sweep.
+_NOT_SCALAR = (
+    "geometry.pole_lengths",
+    "fluid.yield_stress.field",
+    "fluid.yield_stress.stress",
+    "field.current",
+    "field.field",
+)
+
+
+def _design_path(file_path: str) -> str:
+    """A design file's path as :meth:`Design.updated <mrshock.design.Design.updated>` names it
+    (the file's ``[coil]`` is the geometry's ``coil``)."""
+    return f"geometry.{file_path}" if file_path.startswith("coil.") else file_path
+
+
+#: Dimension and display unit of the fields that can be varied (dotted design paths): every
+#: one-number design value of :data:`mrshock.bounds.BOUNDS` (in the unit of its messages), and
+#: the fluid's temperature, the coil count and the pole scale, which have no bound row.
 VARIABLE_FIELDS = {
-    **{f"geometry.{k}": ("length", "mm") for k in LENGTH_FIELDS},
-    "fluid.density": ("density", "kg/m^3"),
-    "fluid.plastic_viscosity": ("viscosity", "Pa*s"),
-    "fluid.initial_yield_stress": ("stress", "Pa"),
     **{
-        f"losses.{k}": ("dimensionless", "")
-        for k in ("orifice_compression", "orifice_rebound", "bypass_rebound")
+        _design_path(b.field): (b.dimension, "" if b.dimension == "dimensionless" else b.unit)
+        for b in BOUNDS
+        if b.field not in _NOT_SCALAR
     },
-    "geometry.coil.wire_diameter": ("length", "mm"),
     "fluid.temperature": ("temperature", "degC"),
-    "geometry.coil.turns": ("dimensionless", ""),
     "geometry.coil.count": ("dimensionless", ""),
     "geometry.pole_scale": ("dimensionless", ""),
 }
@@ -283,14 +296,17 @@ def plot_sweep(table, path_x: str, metric: str, out_path, units: Mapping[str, st
     units = {p: u for p, (_, u) in VARIABLE_FIELDS.items()} | dict(units or {})
 
     def shown(col):
-        """(field path, display label, SI -> display scale) of a varied-field column
-        (a temperature, an offset scale, is shown in kelvin)."""
+        """(field path, display label, SI values -> display values) of a varied-field column
+        (a temperature is converted as a point on its offset scale, e.g. K -> degC)."""
         path = col.split(" [")[0]
-        if VARIABLE_FIELDS[path][0] == "temperature":
-            units[path] = "K"
-            return path, f"{path} [K]", 1.0
         unit = units[path]
-        return path, f"{path} [{unit or '-'}]", 1.0 / _unit_scale(path, unit)
+        if VARIABLE_FIELDS[path][0] == "temperature":
+            from .units import registry
+
+            quantity = registry().Quantity
+            return path, f"{path} [{unit}]", lambda x: quantity(np.asarray(x), "K").to(unit).m
+        scale = 1.0 / _unit_scale(path, unit)
+        return path, f"{path} [{unit or '-'}]", lambda x: np.asarray(x) * scale
 
     xcol = next(c for c in table.columns if c.startswith(f"{path_x} ["))
     ycol = next(c for c in table.columns if c.startswith(f"{metric} ["))
@@ -302,14 +318,15 @@ def plot_sweep(table, path_x: str, metric: str, out_path, units: Mapping[str, st
     colours = [
         cmap(j if len(valid) <= 10 else j / max(len(valid) - 1, 1)) for j in range(len(valid))
     ]
-    _, xlabel, xscale = shown(xcol)
+    _, xlabel, x_shown = shown(xcol)
     for colour, (key, g) in zip(colours, valid):
         parts = []
         for c, v in zip(others, np.atleast_1d(key)):
-            path, _, scale = shown(c)
+            path, _, to_shown = shown(c)
             unit = units[path]
-            parts.append(f"{path.split('.')[-1]} = {v * scale:.4g}{' ' + unit if unit else ''}")
-        ax.plot(g[xcol] * xscale, g[ycol], "o-", color=colour, label=", ".join(parts) or None)
+            value = float(to_shown(v))
+            parts.append(f"{path.split('.')[-1]} = {value:.4g}{' ' + unit if unit else ''}")
+        ax.plot(x_shown(g[xcol]), g[ycol], "o-", color=colour, label=", ".join(parts) or None)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ycol)
     ax.grid(alpha=0.3)
