@@ -17,19 +17,11 @@ import numpy as np
 from scipy.optimize import minimize
 
 import mrshock
+from _common import best_of
 from mrshock.analysis import compare, estimate_velocity, read_trace, savgol_velocity, write_trace
 from mrshock.analysis.compare import PAPER_WINDOWS, phase_labels
 from mrshock.analysis.synthetic import Noise, StrokeHistory, synthetic_trace
 from mrshock.identification import apply_parameters, identify
-
-
-def best_of(fn, repeat=3):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def main():

@@ -11,23 +11,14 @@ Run:  .venv/bin/python bench/bench_damper.py
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 import mrshock
+from _common import best_of
 from mrshock.analysis.damper import bouc_wen_force, identify_damper
 from mrshock.trace import Trace
-
-
-def best_of(fn, repeat=3):
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return min(times), out
 
 
 def main():

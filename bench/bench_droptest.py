@@ -15,25 +15,16 @@ Run: ``.venv/bin/python bench/bench_droptest.py`` (prints absolute times and rat
 from __future__ import annotations
 
 import os
-import time
 import warnings
 
 import numpy as np
 
 import mrshock
+from _common import best_of as best
 from mrshock.droptest import load_rig, simulate_drop, simulate_drops
 from mrshock.droptest.reference import simulate_drop_reference
 
 QUANTITIES = ("stroke [m]", "strut_force [N]", "damper_dissipated [J]")
-
-
-def best(fn, repeat):
-    times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t)
-    return min(times), out
 
 
 def ref_values(df):

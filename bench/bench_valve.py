@@ -27,6 +27,7 @@ import tracemalloc
 import numpy as np
 
 import mrshock
+from _common import best_of
 from mrshock import valve
 from mrshock._jit import free_cores
 from mrshock.hydraulics import valve_constants
@@ -37,16 +38,10 @@ LOOP_POINTS = 20_000
 REPEATS = 7
 
 
-def best_of(fn, repeats=REPEATS, number=1, clock=time.thread_time):
-    """Best time per call [s]; by default the CPU time of this thread, which on a shared machine
-    measures the work done rather than the waits for a core (single-thread timings only)."""
-    times = []
-    for _ in range(repeats):
-        t = clock()
-        for _ in range(number):
-            fn()
-        times.append((clock() - t) / number)
-    return min(times)
+def cpu_time(fn, repeats=REPEATS, number=1):
+    """Best CPU time of this thread per call [s] (:func:`_common.best_of`): on a shared machine
+    it measures the work done rather than the waits for a core (single-thread timings only)."""
+    return best_of(fn, repeats, number, clock=time.thread_time)[0]
 
 
 def one_thread(fn):
@@ -86,7 +81,7 @@ def main():
         for vi, ci in zip(vs, cs):
             plain(vi, ci, k)
 
-    rate_loop = {m: LOOP_POINTS / best_of(lambda m=m: loop(m), 3) for m in ("total", "major")}
+    rate_loop = {m: LOOP_POINTS / cpu_time(lambda m=m: loop(m), 3) for m in ("total", "major")}
     print(f"valve model, {N_VELOCITIES:.0e} velocities x {CURRENTS.size} currents, one thread")
     print(
         f"  per-point Python loop (baseline): total {rate_loop['total']:.3e}/s, "
@@ -98,10 +93,10 @@ def main():
     for fn in (mrshock.pressure_drop, mrshock.damping_force, mrshock.flow_split):
         for losses in ("total", "major"):
             t = one_thread(
-                lambda fn=fn, losses=losses: best_of(lambda: fn(design, v, grid_i, losses))
+                lambda fn=fn, losses=losses: cpu_time(lambda: fn(design, v, grid_i, losses))
             )
             t_shuf = one_thread(
-                lambda fn=fn, losses=losses: best_of(
+                lambda fn=fn, losses=losses: cpu_time(
                     lambda: fn(design, shuffled, grid_i, losses), 3
                 )
             )
@@ -120,9 +115,8 @@ def main():
     )
 
     cores = free_cores()
-    wall = time.perf_counter
-    t1 = one_thread(lambda: best_of(lambda: mrshock.pressure_drop(design, v, grid_i), clock=wall))
-    tn = best_of(lambda: mrshock.pressure_drop(design, v, grid_i), clock=wall)
+    t1 = one_thread(lambda: best_of(lambda: mrshock.pressure_drop(design, v, grid_i), REPEATS)[0])
+    tn = best_of(lambda: mrshock.pressure_drop(design, v, grid_i), REPEATS)[0]
     print(
         f"threads: free cores now {cores}; pressure_drop on them {n_evals / tn:.3e}/s, "
         f"{t1 / tn:.2f}x one thread (aim: > 1 with a free core, never < 1 without)"
@@ -130,10 +124,10 @@ def main():
 
     k = valve_constants(design, "total")
     v10 = np.linspace(-1.0, 2.0, 10)
-    t_plain = best_of(lambda: plain(-1.0, 0.5, k), 5, 20_000)
-    t_plain_c = best_of(lambda: plain(1.0, 0.5, k), 5, 20_000)
-    t_scalar = best_of(lambda: mrshock.pressure_drop(design, -1.0, 0.5), 5, 20_000)
-    t_ten = best_of(lambda: mrshock.pressure_drop(design, v10, 0.5), 5, 20_000)
+    t_plain = cpu_time(lambda: plain(-1.0, 0.5, k), 5, 20_000)
+    t_plain_c = cpu_time(lambda: plain(1.0, 0.5, k), 5, 20_000)
+    t_scalar = cpu_time(lambda: mrshock.pressure_drop(design, -1.0, 0.5), 5, 20_000)
+    t_ten = cpu_time(lambda: mrshock.pressure_drop(design, v10, 0.5), 5, 20_000)
     print("small calls (aims: <= 5 us, <= 3x the plain-Python float evaluation)")
     print(
         f"  plain-Python float evaluation     : {t_plain * 1e6:6.2f} us rebound, "

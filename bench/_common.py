@@ -1,0 +1,37 @@
+"""What the benchmarks share (``bench/*.py``, run as scripts: ``python bench/bench_x.py``)."""
+
+from __future__ import annotations
+
+import time
+
+
+def best_of(fn, repeat: int = 3, number: int = 1, clock=time.perf_counter):
+    """Best time per call [s] over ``repeat`` runs of ``number`` calls of ``fn``, and the result
+    of its last call.
+
+    Parameters
+    ----------
+    fn : callable
+        Called with no arguments.
+    repeat : int
+        Runs; the fastest is kept (the others waited for the machine, not for ``fn``).
+    number : int
+        Calls per run, for calls too short to time one by one (microseconds).
+    clock : callable
+        ``time.perf_counter`` (default): wall time, what a user waits, waits for a core included;
+        ``time.thread_time``: the CPU time of the calling thread, the work done, steady on a
+        shared machine but blind to other threads (single-thread work only).
+
+    Returns
+    -------
+    (float, object)
+        Seconds per call, and what ``fn`` returned last.
+    """
+    times = []
+    out = None
+    for _ in range(repeat):
+        t = clock()
+        for _ in range(number):
+            out = fn()
+        times.append((clock() - t) / number)
+    return min(times), out
