@@ -422,3 +422,24 @@ def test_bore_range_is_a_field_relevant_variable():
         data["envelope"]["bore"] = bad
         with pytest.raises(DesignError, match="envelope.bore"):
             requirements_from_dict(data)
+
+
+def test_study_page_takes_the_style_sheet_by_its_public_name():
+    """The design-study page and the design report share one style sheet, a public name of the
+    lowest layer (mrshock._html.PAGE_CSS); synthesis and report import no private name of
+    another package."""
+    import ast
+    from pathlib import Path
+
+    import mrshock
+    from mrshock import report
+    from mrshock._html import PAGE_CSS
+
+    assert "font-family" in PAGE_CSS and not hasattr(report, "_CSS")
+    src = Path(mrshock.__file__).parent
+    for folder in ("synthesis", "report"):
+        for path in (src / folder).glob("*.py"):
+            for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+                if isinstance(node, ast.ImportFrom) and node.level >= 2:
+                    private = [a.name for a in node.names if a.name.startswith("_")]
+                    assert not private, f"{path.name} imports {private} from {node.module}"

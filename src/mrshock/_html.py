@@ -7,6 +7,17 @@ import html
 from collections.abc import Sequence
 from pathlib import Path
 
+#: The style sheet of mrshock's HTML pages (the design report, the design study).
+PAGE_CSS = """
+body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;
+padding:0 1em;color:#222;line-height:1.45}
+h1{border-bottom:2px solid #345;padding-bottom:.2em}h2{color:#345;margin-top:2em}
+table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:.25em .6em;
+text-align:right}th{background:#eef2f6}td.l,th.l{text-align:left}
+.ok{color:#176b2c}.info{color:#345}.warning{color:#9a6200}.error{color:#b00020;font-weight:bold}
+img{max-width:100%;border:1px solid #ddd;margin:.5em 0}.note{color:#555;font-size:.92em}
+"""
+
 
 def figure_html(path: Path, alt: str) -> str:
     """An <img> with the PNG embedded (base64), so the HTML stands alone."""

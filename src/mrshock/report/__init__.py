@@ -12,18 +12,10 @@ import json
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from .._html import PAGE_CSS
+
 #: A report section: (design, out_dir) -> (title, html fragment, summary dict).
 Section = Callable[[object, Path], tuple[str, str, dict]]
-
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;margin:2em auto;
-padding:0 1em;color:#222;line-height:1.45}
-h1{border-bottom:2px solid #345;padding-bottom:.2em}h2{color:#345;margin-top:2em}
-table{border-collapse:collapse;margin:.6em 0}td,th{border:1px solid #ccc;padding:.25em .6em;
-text-align:right}th{background:#eef2f6}td.l,th.l{text-align:left}
-.ok{color:#176b2c}.info{color:#345}.warning{color:#9a6200}.error{color:#b00020;font-weight:bold}
-img{max-width:100%;border:1px solid #ddd;margin:.5em 0}.note{color:#555;font-size:.92em}
-"""
 
 
 def default_sections() -> list[Section]:
@@ -91,7 +83,7 @@ def write_report(
         footer = "<br>".join(html.escape(line) for line in provenance_lines(record))
         doc = (
             f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>mrshock report: "
-            f"{html.escape(design.name)}</title><style>{_CSS}</style></head><body>"
+            f"{html.escape(design.name)}</title><style>{PAGE_CSS}</style></head><body>"
             f"<h1>MR shock absorber report: {html.escape(design.name)}</h1>"
             f"<p>{html.escape(design.description)}</p>"
             + "\n".join(body)

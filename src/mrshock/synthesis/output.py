@@ -169,9 +169,8 @@ def _side_by_side(result):
 
 def report_html(result, provenance_record, folder) -> str:
     """The study's page: requirements, side-by-side table, verification, figures."""
-    from .._html import figure_html, table_html
+    from .._html import PAGE_CSS, figure_html, table_html
     from ..provenance import provenance_lines
-    from ..report import _CSS
 
     req = result.requirements
     head = ["quantity", f"base ({req.base_design})", "best (knee)"]
@@ -221,7 +220,7 @@ def report_html(result, provenance_record, folder) -> str:
     footer = "<br>".join(html.escape(line) for line in provenance_lines(provenance_record))
     return (
         "<!DOCTYPE html><html><head><meta charset='utf-8'><title>mrshock design study: "
-        f"{html.escape(req.name)}</title><style>{_CSS}</style></head><body>"
+        f"{html.escape(req.name)}</title><style>{PAGE_CSS}</style></head><body>"
         + "\n".join(parts)
         + f"<p class='note'>{footer}</p></body></html>"
     )
