@@ -90,6 +90,25 @@ def test_loss_coefficient_and_field_scale_recovery(kang):
     assert h == pytest.approx(0.9 * kang.field_strength(1.0), rel=1e-4)
 
 
+def test_field_scale_on_a_field_from_the_geometry_is_refused_naming_its_kind(kang):
+    """field_scale multiplies a field curve; a [field] of kind circuit (or fem) is computed from
+    the geometry each time, so the fit refuses it before any work, naming the kind and the way
+    out (a polynomial written by `mrshock field --write-design`)."""
+    from mrshock.designs import resolve
+    from mrshock.errors import InputError
+
+    circuit = resolve("kang2021_circuit")
+    assert circuit.field.kind == "circuit"
+    tr = synthetic_trace(kang, StrokeHistory(2.35), current=1.0, duration=0.3)
+    with pytest.raises(
+        InputError, match=r'^field_scale: got \'\[field\] kind = "circuit"\''
+    ) as exc:
+        identify(circuit, tr, params=["field_scale"], velocities=[tr.stroke_velocity])
+    assert "--write-design" in str(exc.value)
+    with pytest.raises(InputError, match='kind = "circuit"'):
+        apply_parameters(circuit, {"field_scale": 0.9})
+
+
 def test_robust_loss_resists_outliers(kang, truth_design):
     tr = synthetic_trace(truth_design, StrokeHistory(2.39), duration=0.6, noise=Noise(pressure=5e3))
     rng = np.random.default_rng(3)

@@ -16,7 +16,7 @@ tau0            fluid.initial_yield_stress     initial yield stress [Pa]
 k_oc            losses.orifice_compression     sum k_o,c, Table 1 [-]
 k_or            losses.orifice_rebound         sum k_o,r [-]
 k_br            losses.bypass_rebound          sum k_b,r [-]
-field_scale     field (H(I) curve)             factor on the field curve, from on-state tests [-]
+field_scale     field (H(I) curve)             factor on a polynomial or table field curve [-]
 =============== ============================== ====================================================
 
 Confidence intervals come from the Jacobian at the solution: cov = s^2 (J^T J)^-1 with
@@ -71,9 +71,26 @@ def parameter_name(name: str) -> str:
 
 def scale_field_curve(curve, factor: float):
     """The field curve H(I) multiplied by ``factor`` (coefficients or table values scaled, so the
-    design file writes it back in its own units)."""
-    from .curves import PolynomialCurve
+    design file writes it back in its own units).
 
+    Raises
+    ------
+    InputError
+        ``curve`` is a field computed from the geometry (``[field] kind = "circuit"`` or
+        ``"fem"``): no factor on it could be written back to the design file.
+    """
+    from .curves import PolynomialCurve
+    from .field import GeometricField
+
+    if isinstance(curve, GeometricField):
+        raise InputError(
+            "field_scale",
+            f'[field] kind = "{curve.kind}"',
+            "a design whose [field] is a curve (polynomial or table): a field of kind circuit or "
+            "fem is computed from the geometry, and a design file cannot hold a factor on it; "
+            "fit the design written by `mrshock field DESIGN --write-design FILE` (its H(I) "
+            "fitted as a polynomial) instead",
+        )
     if isinstance(curve, PolynomialCurve):
         return dataclasses.replace(
             curve, coefficients=tuple(c * factor for c in curve.coefficients)
@@ -94,8 +111,10 @@ def apply_parameters(design, values: dict):
 
 
 def current_value(design, name: str) -> float:
-    """The design's current value of a parameter (1 for ``field_scale``)."""
+    """The design's current value of a parameter (1 for ``field_scale``; InputError for it on a
+    field computed from the geometry, as :func:`scale_field_curve`)."""
     if name == "field_scale":
+        scale_field_curve(design.field, 1.0)  # refuses a field computed from the geometry
         return 1.0
     obj = design
     for part in PARAMETERS[name][0].split("."):
