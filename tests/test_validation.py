@@ -82,6 +82,17 @@ def test_value_outside_hard_limits_is_refused(kang, section, key, value, field, 
     assert b.range_text(lo, hi) in str(exc.value) and b.reason in str(exc.value)
 
 
+def _field_table(currents_a, fields_ka_m):
+    """A design file's ``[field]`` table (A, kA/m)."""
+    return {
+        "kind": "table",
+        "current_unit": "A",
+        "field_unit": "kA/m",
+        "current": currents_a,
+        "field": fields_ka_m,
+    }
+
+
 def test_curve_range_and_values_outside_hard_limits(kang):
     data = design_to_dict(kang)
     ys = dict(data["fluid"]["yield_stress"], field_range=["0 kA/m", "1e300 kA/m"])
@@ -96,13 +107,7 @@ def test_curve_range_and_values_outside_hard_limits(kang):
     field = dict(data["field"], current_range=["0 A", "1e300 A"])
     with pytest.raises(BoundsError, match=r"^field\.current_range: got '1e300 A'"):
         design_from_dict(dict(data, field=field))
-    table = {
-        "kind": "table",
-        "current_unit": "A",
-        "field_unit": "kA/m",
-        "current": [0, 1, 2],
-        "field": [0, 40, 1e300],
-    }
+    table = _field_table([0, 1, 2], [0, 40, 1e300])
     with pytest.raises(BoundsError, match=r"^field\.field\[2\]: got '1e\+300 kA/m'"):
         design_from_dict(dict(data, field=table))
 
@@ -115,13 +120,7 @@ def test_every_violation_lists_curve_values_and_keeps_refusing_after(kang):
 
     data = design_to_dict(kang)
     ys = dict(data["fluid"]["yield_stress"], coefficients=[166.3, 1e300])
-    table = {
-        "kind": "table",
-        "current_unit": "A",
-        "field_unit": "kA/m",
-        "current": [0, 1, 2e5],
-        "field": [0, 40, 1e300],
-    }
+    table = _field_table([0, 1, 2e5], [0, 40, 1e300])
     bad = dict(data, fluid=dict(data["fluid"], yield_stress=ys), field=table)
     with pytest.raises(InvalidValuesError) as exc, every_violation():
         design_from_dict(bad)
