@@ -251,9 +251,9 @@ def test_recoil_valve_settings_and_geometry_errors():
     with pytest.raises(DesignError, match="cfd.recoil_valve_lift"):
         cfd_settings(_with_cfd({"recoil_valve_lift": "-1 mm"}))
     # the ring's edge may not reach over the orifice (valve wall 3 mm in Table 1)
-    wide = s.with_overrides(recoil_valve_land=0.003)
+    wide = s.updated(recoil_valve_land=0.003)
     with pytest.raises(GeometryError, match="cfd.recoil_valve_land"):
         valve_geometry(DESIGN, wide)
-    tall = s.with_overrides(recoil_valve_lift=0.06)
+    tall = s.updated(recoil_valve_lift=0.06)
     with pytest.raises(GeometryError, match="cfd.recoil_valve_lift"):
         valve_geometry(DESIGN, tall)

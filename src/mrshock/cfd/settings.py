@@ -41,102 +41,71 @@ the valve that the jet does not feel the outlet:
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass
+from typing import ClassVar
 
+from .. import schema
 from ..errors import DesignError
-from ..units import parse_quantity
+from ..schema import spec
 
 TURBULENCE_MODELS = ("realizableKE", "laminar")
+
+
+def _length(default, doc, **kw):
+    return spec(
+        default, dimension="length", unit="mm", above=0, expected="a positive length", doc=doc, **kw
+    )
+
+
+def _count(default, least, doc):
+    return spec(default, kind="integer", at_least=least, doc=doc)
+
+
+def _ratio(default, lo, hi, doc):
+    expected = f"a number from {lo} to {hi}"
+    return spec(default, at_least=lo, at_most=hi, expected=expected, doc=doc)
 
 
 @dataclass(frozen=True)
 class CfdSettings:
     """CFD domain and solver settings (SI); see the module docstring for meaning and defaults."""
 
-    upstream_length: float = 0.030
-    downstream_length: float = 0.100
-    axis_radius: float = 0.0005
-    cells_across_gap: int = 15
-    cell_aspect_ratio: float = 4.0
-    growth: float = 1.12
-    iterations: int = 3000
-    average_iterations: int = 1000
-    residual: float = 1e-5
-    settle_tolerance: float = 1e-4
-    settle_window: int = 200
-    turbulence: str = "realizableKE"
-    laminar_gaps: bool = True
-    turbulence_intensity: float = 0.05
-    mixing_length_ratio: float = 0.07
-    recoil_valve_lift: float | None = None
-    recoil_valve_land: float = 0.0015
-    recoil_valve_thickness: float = 0.002
+    TOML_SECTION: ClassVar[str] = "cfd"
+
+    upstream_length: float = _length(0.030, "chamber ahead of the valve")
+    downstream_length: float = _length(0.100, "chamber behind the valve")
+    axis_radius: float = _length(0.0005, "slip cylinder replacing the axis")
+    cells_across_gap: int = _count(15, 2, "cells across each gap")
+    cell_aspect_ratio: float = _ratio(4.0, 0.1, 50.0, "axial over radial cell size in the gaps")
+    growth: float = _ratio(1.12, 1.0, 1.5, "cell growth away from the gaps")
+    iterations: int = _count(3000, 1, "most SIMPLE iterations")
+    average_iterations: int = _count(1000, 1, "trailing iterations averaged")
+    residual: float = spec(1e-5, above=0, doc="initial p residual that counts as converged")
+    settle_tolerance: float = _ratio(1e-4, 0.0, 0.1, "relative spread of settled monitors")
+    settle_window: int = _count(200, 2, "iterations over which monitors settle")
+    turbulence: str = spec(
+        "realizableKE", kind="text", choices=TURBULENCE_MODELS, doc="turbulence model"
+    )
+    laminar_gaps: bool = spec(True, kind="bool", doc="hold orifice and bypass laminar")
+    turbulence_intensity: float = _ratio(0.05, 1e-4, 0.5, "inlet turbulence intensity")
+    mixing_length_ratio: float = _ratio(0.07, 1e-3, 1.0, "inlet mixing length over D_1")
+    recoil_valve_lift: float | None = _length(None, "recoil valve ring lift; None: no ring")
+    recoil_valve_land: float = _length(0.0015, "recoil valve seat width")
+    recoil_valve_thickness: float = _length(0.002, "recoil valve ring thickness")
 
     def __post_init__(self):
-        for name in _LENGTHS:
-            v = getattr(self, name)
-            if v is None and name == "recoil_valve_lift":  # no recoil valve drawn
-                continue
-            ok = isinstance(v, (int, float)) and not isinstance(v, bool)
-            if not (ok and math.isfinite(v) and v > 0):
-                raise DesignError(f"cfd.{name}", v, "a positive length in m")
-        for name, lo in (
-            ("cells_across_gap", 2),
-            ("iterations", 1),
-            ("average_iterations", 1),
-            ("settle_window", 2),
-        ):
-            v = getattr(self, name)
-            if not (isinstance(v, int) and not isinstance(v, bool) and v >= lo):
-                raise DesignError(f"cfd.{name}", v, f"a whole number >= {lo}")
+        schema.validate(self)
         if self.average_iterations > self.iterations:
             raise DesignError(
                 "cfd.average_iterations",
                 self.average_iterations,
                 f"at most cfd.iterations = {self.iterations}",
             )
-        for name, lo, hi in (
-            ("cell_aspect_ratio", 0.1, 50.0),
-            ("growth", 1.0, 1.5),
-            ("turbulence_intensity", 1e-4, 0.5),
-            ("mixing_length_ratio", 1e-3, 1.0),
-            ("settle_tolerance", 0.0, 0.1),
-        ):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and lo <= v <= hi):
-                raise DesignError(f"cfd.{name}", v, f"a number from {lo} to {hi}")
-        if not isinstance(self.laminar_gaps, bool):
-            raise DesignError("cfd.laminar_gaps", self.laminar_gaps, "true or false")
-        if self.turbulence not in TURBULENCE_MODELS:
-            raise DesignError("cfd.turbulence", self.turbulence, f"one of {TURBULENCE_MODELS}")
 
-    def with_overrides(self, **changes) -> CfdSettings:
-        """A copy with some settings replaced (validated again); None values are ignored."""
-        known = {f.name for f in fields(self)}
-        for key in changes:
-            if key not in known:
-                raise DesignError(f"cfd.{key}", changes[key], f"one of {sorted(known)}")
-        return replace(self, **{k: v for k, v in changes.items() if v is not None})
-
-
-_LENGTHS = (
-    "upstream_length",
-    "downstream_length",
-    "axis_radius",
-    "recoil_valve_lift",
-    "recoil_valve_land",
-    "recoil_valve_thickness",
-)
-_INTS = ("cells_across_gap", "iterations", "average_iterations", "settle_window")
-_FLOATS = (
-    "cell_aspect_ratio",
-    "growth",
-    "turbulence_intensity",
-    "mixing_length_ratio",
-    "residual",
-    "settle_tolerance",
-)
+    def updated(self, changes=None, /, **kw) -> CfdSettings:
+        """A copy with settings replaced (:func:`mrshock.schema.updated`: validated again, text
+        with units accepted, None only for ``recoil_valve_lift``)."""
+        return schema.updated(self, changes, **kw)
 
 
 def cfd_settings(design) -> CfdSettings:
@@ -145,24 +114,4 @@ def cfd_settings(design) -> CfdSettings:
     Lengths are strings with units ("30 mm"); counts are whole numbers; the rest plain numbers.
     Unknown keys raise DesignError.
     """
-    raw = dict(design.settings.get("cfd", {}))
-    values = {}
-    for key, value in raw.items():
-        field = f"cfd.{key}"
-        if key in _LENGTHS:
-            values[key] = parse_quantity(value, "length", field)
-        elif key in _INTS:
-            if not (isinstance(value, int) and not isinstance(value, bool)):
-                raise DesignError(field, value, "a whole number")
-            values[key] = value
-        elif key in _FLOATS:
-            values[key] = parse_quantity(value, "dimensionless", field)
-        elif key in ("turbulence", "laminar_gaps"):
-            values[key] = value
-        else:
-            raise DesignError(
-                field,
-                value,
-                f"one of {sorted(_LENGTHS + _INTS + _FLOATS)}, turbulence or laminar_gaps",
-            )
-    return CfdSettings(**values)
+    return schema.read(CfdSettings, dict(design.settings.get("cfd", {})), notes=())

@@ -210,7 +210,7 @@ def run_valve(
     if not (math.isfinite(v) and v != 0):
         raise InputError("stroke_velocity", stroke_velocity, "a finite non-zero speed in m/s")
     v = abs(v)
-    settings = cfd_settings(design).with_overrides(**overrides)
+    settings = cfd_settings(design).updated(overrides)
     geo = valve_geometry(design, settings)
     layout = valve_layout(geo, settings, mode)
     foam.require("blockMesh")

@@ -184,7 +184,13 @@ def _run_cfd(design, runs, out, cells, iterations, average):
             runs,
             [out / mode for mode, _ in runs],
             progress,
-            cells_across_gap=cells,
-            iterations=iterations,
-            average_iterations=average,
+            **{
+                k: v
+                for k, v in (
+                    ("cells_across_gap", cells),
+                    ("iterations", iterations),
+                    ("average_iterations", average),
+                )
+                if v is not None  # an option not given keeps the design's [cfd] value
+            },
         )

@@ -42,11 +42,13 @@ Carlson's MR-fluid curve, or user B-H tables that replace them::
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
 
+from .. import schema
 from ..errors import DesignError, GeometryError
+from ..schema import spec
 from ..units import format_quantity, parse_quantity
 from .materials import (
     MAGNETIC_MATERIALS,
@@ -58,126 +60,6 @@ from .materials import (
 
 #: Resistivity of annealed copper at 20 degC [ohm m] (IEC 60028: 1/58 ohm mm^2/m).
 COPPER_RESISTIVITY_20C = 1.7241e-8
-
-_LENGTH_KEYS = {
-    "coil_outer_diameter": "outer diameter of each coil winding (default: orifice inner wall, "
-    "D_o - t_o)",
-    "core_bore_diameter": "diameter of a non-magnetic bore along the inner core's axis (default 0)",
-    "strut_wall_thickness": "radial thickness of the strut wall outside the bypass (default 5 mm)",
-    "axial_margin": "length of the fluid-filled chamber modelled ahead of and behind the valve "
-    "(default 40 mm)",
-    "radial_margin": "air modelled outside the strut (default 40 mm)",
-}
-_TEXT_KEYS = {
-    "core_material": tuple(MAGNETIC_MATERIALS),
-    "strut_material": tuple(MAGNETIC_MATERIALS) + NONMAGNETIC,
-    "coil_polarity": ("alternating", "same"),
-}
-_NUMBER_KEYS = {
-    "fluid_iron_fraction": "iron volume fraction of the MR fluid (0.40, MRF-140CG)",
-    "mesh_scale": "multiplies every mesh size (1 = default mesh; 2 = coarse)",
-    "order": "polynomial order of the finite elements (1-4, default 2)",
-}
-_OTHER_KEYS = {
-    "copper_resistivity": "resistivity of the coil wire (default 1.7241e-8 ohm*m, "
-    "copper at 20 degC)",
-    "core_bh": 'a user B-H table for the core steel: lists `field` (e.g. "1 kA/m") and '
-    '`flux_density` ("1.2 T") from (0, 0), optional `name`, `knee`, `source`',
-    "fluid_bh": "a user B-H table for the MR fluid (same form as core_bh)",
-}
-
-
-@dataclass(frozen=True)
-class MagneticsSettings:
-    """Dimensions and options of the magnetic model that the design does not hold (SI).
-
-    ``None`` for ``coil_outer_diameter`` means "up to the orifice wall". See the module docstring
-    for the reasons behind each default.
-    """
-
-    coil_outer_diameter: float | None = None
-    core_bore_diameter: float = 0.0
-    strut_wall_thickness: float = 5e-3
-    axial_margin: float = 40e-3
-    radial_margin: float = 40e-3
-    core_material: str = "AISI1008"
-    strut_material: str = "aluminium"
-    coil_polarity: str = "alternating"
-    fluid_iron_fraction: float = MRF140CG_IRON_FRACTION
-    mesh_scale: float = 1.0
-    order: int = 2
-    copper_resistivity: float = COPPER_RESISTIVITY_20C
-    core_bh: BHCurve | None = None
-    fluid_bh: BHCurve | None = None
-
-    def __post_init__(self):
-        for key in ("core_bore_diameter", "strut_wall_thickness", "axial_margin", "radial_margin"):
-            value = getattr(self, key)
-            if not (math.isfinite(value) and value >= 0):
-                raise DesignError(f"magnetics.{key}", value, "a length >= 0")
-        if self.coil_outer_diameter is not None and not (
-            math.isfinite(self.coil_outer_diameter) and self.coil_outer_diameter > 0
-        ):
-            raise DesignError(
-                "magnetics.coil_outer_diameter", self.coil_outer_diameter, "a positive length"
-            )
-        for key, choices in _TEXT_KEYS.items():
-            if getattr(self, key) not in choices:
-                raise DesignError(f"magnetics.{key}", getattr(self, key), f"one of {list(choices)}")
-        if not (0 < self.fluid_iron_fraction < 0.6):
-            raise DesignError(
-                "magnetics.fluid_iron_fraction",
-                self.fluid_iron_fraction,
-                "an iron volume fraction between 0 and 0.6",
-            )
-        if not (math.isfinite(self.mesh_scale) and 0.2 <= self.mesh_scale <= 10):
-            raise DesignError("magnetics.mesh_scale", self.mesh_scale, "a number from 0.2 to 10")
-        if self.order not in (1, 2, 3, 4):
-            raise DesignError("magnetics.order", self.order, "a whole number from 1 to 4")
-        if not (math.isfinite(self.copper_resistivity) and self.copper_resistivity > 0):
-            raise DesignError(
-                "magnetics.copper_resistivity", self.copper_resistivity, "a positive resistivity"
-            )
-
-    def updated(self, **changes) -> MagneticsSettings:
-        """A copy with some fields replaced (validated again)."""
-        import dataclasses
-
-        return dataclasses.replace(self, **changes)
-
-
-def parse_settings(raw: Mapping | None) -> MagneticsSettings:
-    """Read a design's ``[magnetics]`` section (raw TOML values, units as strings).
-
-    Raises
-    ------
-    DesignError
-        An unknown key (naming the known ones), a bad unit or an invalid value.
-    """
-    raw = dict(raw or {})
-    values: dict = {}
-    for key, value in raw.items():
-        path = f"magnetics.{key}"
-        if key in _LENGTH_KEYS:
-            values[key] = parse_quantity(value, "length", path)
-        elif key in _TEXT_KEYS:
-            if not isinstance(value, str):
-                raise DesignError(path, value, f"one of {list(_TEXT_KEYS[key])}")
-            values[key] = value
-        elif key in _NUMBER_KEYS:
-            integer = key == "order"
-            ok = isinstance(value, int) if integer else isinstance(value, (int, float))
-            if isinstance(value, bool) or not ok:
-                raise DesignError(path, value, "a whole number" if integer else "a number")
-            values[key] = value if integer else float(value)
-        elif key == "copper_resistivity":
-            values[key] = parse_quantity(value, "resistivity", path)
-        elif key in ("core_bh", "fluid_bh"):
-            values[key] = _parse_bh_table(value, path)
-        else:
-            known = sorted([*_LENGTH_KEYS, *_TEXT_KEYS, *_NUMBER_KEYS, *_OTHER_KEYS])
-            raise DesignError(path, value, f"one of the known keys {known}")
-    return MagneticsSettings(**values)
 
 
 def _parse_bh_table(value, path) -> BHCurve:
@@ -220,25 +102,115 @@ def _bh_table_to_dict(curve: BHCurve) -> dict:
     }
 
 
+def _length(default, doc):
+    return spec(default, dimension="length", unit="mm", at_least=0, doc=doc)
+
+
+_BH_TABLE = {"kind": "custom", "read": _parse_bh_table, "write": _bh_table_to_dict}
+
+
+@dataclass(frozen=True)
+class MagneticsSettings:
+    """Dimensions and options of the magnetic model that the design does not hold (SI).
+
+    ``None`` for ``coil_outer_diameter`` means "up to the orifice wall". See the module docstring
+    for the reasons behind each default.
+    """
+
+    TOML_SECTION: ClassVar[str] = "magnetics"
+
+    coil_outer_diameter: float | None = spec(
+        None,
+        dimension="length",
+        unit="mm",
+        above=0,
+        doc="outer diameter of each coil winding (default: orifice inner wall, D_o - t_o)",
+    )
+    core_bore_diameter: float = _length(
+        0.0, "diameter of a non-magnetic bore along the inner core's axis (default 0)"
+    )
+    strut_wall_thickness: float = _length(
+        5e-3, "radial thickness of the strut wall outside the bypass (default 5 mm)"
+    )
+    axial_margin: float = _length(
+        40e-3, "fluid-filled chamber modelled ahead of and behind the valve (default 40 mm)"
+    )
+    radial_margin: float = _length(40e-3, "air modelled outside the strut (default 40 mm)")
+    core_material: str = spec(
+        "AISI1008", kind="text", choices=tuple(MAGNETIC_MATERIALS), doc="inner core and poles"
+    )
+    strut_material: str = spec(
+        "aluminium",
+        kind="text",
+        choices=tuple(MAGNETIC_MATERIALS) + NONMAGNETIC,
+        doc="the strut wall",
+    )
+    coil_polarity: str = spec(
+        "alternating", kind="text", choices=("alternating", "same"), doc="winding senses"
+    )
+    fluid_iron_fraction: float = spec(
+        MRF140CG_IRON_FRACTION,
+        kind="number",
+        above=0,
+        below=0.6,
+        expected="an iron volume fraction between 0 and 0.6",
+        doc="iron volume fraction of the MR fluid (0.40, MRF-140CG)",
+    )
+    mesh_scale: float = spec(
+        1.0,
+        kind="number",
+        at_least=0.2,
+        at_most=10,
+        expected="a number from 0.2 to 10",
+        doc="multiplies every mesh size (1 = default mesh; 2 = coarse)",
+    )
+    order: int = spec(
+        2,
+        kind="integer",
+        choices=(1, 2, 3, 4),
+        doc="polynomial order of the finite elements (1-4, default 2)",
+    )
+    copper_resistivity: float = spec(
+        COPPER_RESISTIVITY_20C,
+        dimension="resistivity",
+        unit="ohm*m",
+        above=0,
+        expected="a positive resistivity",
+        doc="resistivity of the coil wire (default 1.7241e-8 ohm*m, copper at 20 degC)",
+    )
+    core_bh: BHCurve | None = spec(
+        None,
+        **_BH_TABLE,
+        doc='a user B-H table for the core steel: lists `field` (e.g. "1 kA/m") and '
+        '`flux_density` ("1.2 T") from (0, 0), optional `name`, `knee`, `source`',
+    )
+    fluid_bh: BHCurve | None = spec(
+        None, **_BH_TABLE, doc="a user B-H table for the MR fluid (same form as core_bh)"
+    )
+
+    def __post_init__(self):
+        schema.validate(self)
+
+    def updated(self, changes=None, /, **kw) -> MagneticsSettings:
+        """A copy with settings replaced (:func:`mrshock.schema.updated`: validated again, text
+        with units accepted)."""
+        return schema.updated(self, changes, **kw)
+
+
+def parse_settings(raw: Mapping | None) -> MagneticsSettings:
+    """Read a design's ``[magnetics]`` section (raw TOML values, units as strings).
+
+    Raises
+    ------
+    DesignError
+        An unknown key (naming the known ones), a bad unit or an invalid value.
+    """
+    return schema.read(MagneticsSettings, dict(raw or {}), notes=())
+
+
 def settings_to_dict(settings: MagneticsSettings) -> dict:
     """The ``[magnetics]`` section for a design file (only values that differ from the defaults)."""
-    default = MagneticsSettings()
-    out: dict = {}
-    for key in _LENGTH_KEYS:
-        value = getattr(settings, key)
-        if value != getattr(default, key) and value is not None:
-            out[key] = format_quantity(value, "mm", "length")
-    for key in (*_TEXT_KEYS, *_NUMBER_KEYS):
-        if getattr(settings, key) != getattr(default, key):
-            out[key] = getattr(settings, key)
-    if settings.copper_resistivity != default.copper_resistivity:
-        out["copper_resistivity"] = format_quantity(
-            settings.copper_resistivity, "ohm*m", "resistivity"
-        )
-    for key in ("core_bh", "fluid_bh"):
-        if getattr(settings, key) is not None:
-            out[key] = _bh_table_to_dict(getattr(settings, key))
-    return out
+    return schema.write(settings)
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,609 @@
+"""One schema for the TOML-backed dataclasses: field metadata, one reader, writer and validator.
+
+A record that a TOML table holds (a design's ``[geometry]``, a rig, ``[cfd]``, ``[magnetics]``)
+declares each field with :func:`spec`: its dimension and the unit files write it in, its TOML key
+(dotted for a sub-table: ``"gas.volume"``), its limits (a row of :data:`mrshock.bounds.BOUNDS`, a
+:class:`~mrshock.bounds.Bound` of its own, or simple inequalities), whether it is optional, and a
+line of documentation. The class names its table in ``TOML_SECTION`` and calls :func:`validate`
+from ``__post_init__``. Then
+
+- :func:`read` turns a parsed TOML table into the record: text quantities parsed through
+  :mod:`mrshock.units`, unknown keys refused with the list of known ones, a missing required key
+  named, and every error naming ``section.key``, the value as written and what was expected;
+- :func:`write` turns the record back into a TOML table, quantities with their units;
+- :func:`updated` is the one update of every record: ``obj.updated({"a.b": v}, c=w)`` with dotted
+  paths into nested records, text with units accepted, the result validated again and ``None``
+  refused unless the field is optional;
+- :func:`rewrite_toml` writes a table over a user's file, keeping its comments and layout and
+  changing only the values that changed (tomlkit).
+
+Curves and B-H tables keep their own readers and writers, plugged in through ``spec(read=...,
+write=...)``. This module sits in the base layer: it imports units, errors and bounds only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import warnings
+from collections.abc import Callable, Mapping
+from dataclasses import MISSING, dataclass
+from pathlib import Path
+
+from .bounds import Bound, bound_for, check_hard
+from .errors import DesignError, ModelRangeWarning, MrshockError
+from .units import SI_UNITS, format_quantity, format_temperature, parse_quantity, parse_temperature
+
+#: Keys every table may hold besides its fields: notes for the file's reader, never read.
+NOTE_KEYS = ("source", "note")
+
+#: The kinds of value a field holds in a file.
+KINDS = ("quantity", "temperature", "number", "integer", "bool", "text", "custom")
+
+_SCHEMA = "mrshock.schema"
+
+
+@dataclass(frozen=True)
+class Spec:
+    """How one dataclass field is read, written and checked (see :func:`spec`)."""
+
+    kind: str = "quantity"
+    dimension: str = "dimensionless"
+    unit: str | None = None
+    key: str | None = None
+    doc: str = ""
+    bound: Bound | str | bool | None = None
+    warn: bool = False
+    above: float | None = None
+    at_least: float | None = None
+    below: float | None = None
+    at_most: float | None = None
+    choices: tuple = ()
+    expected: str | None = None
+    optional: bool = False
+    items: int | None = None
+    read: Callable | None = None
+    write: Callable | None = None
+    in_file: bool = True
+
+
+def spec(default=MISSING, *, default_factory=MISSING, **metadata) -> dataclasses.Field:
+    """A dataclass field with its schema metadata.
+
+    Parameters
+    ----------
+    default, default_factory
+        As for :func:`dataclasses.field`; a field without either is required in the file.
+    kind : str
+        ``"quantity"`` (the default: text with a unit, or a plain number if dimensionless),
+        ``"temperature"`` (absolute, ``"23 degC"``), ``"number"``, ``"integer"``, ``"bool"``,
+        ``"text"`` or ``"custom"`` (``read(value, path)`` and ``write(value)`` given).
+    dimension : str
+        Key of :data:`mrshock.units.SI_UNITS`; taken from the bound's row where one is given.
+    unit : str
+        Unit the writer uses (default the bound's unit, else SI).
+    key : str
+        TOML key, dotted for a sub-table (``"gas.volume"``); default the field's name.
+    doc : str
+        One line: symbol, meaning, source.
+    bound : True, str or Bound
+        Hard limits (inclusive): ``True`` for the :data:`~mrshock.bounds.BOUNDS` row of the
+        field's own file path, a row's path, or a :class:`~mrshock.bounds.Bound` of the record's
+        own module. ``warn=True`` warns (ModelRangeWarning) outside its plausible range.
+    above, at_least, below, at_most : float
+        Simple limits, SI: ``above=0`` is "a positive value".
+    choices : tuple
+        The values a text (or whole number) may take.
+    expected : str
+        What the messages of the simple limits say was expected (default: the limits in words).
+    optional : bool
+        ``None`` is allowed (and means "not given"); default: whether ``default`` is None.
+    items : int
+        A list: 0 for one or more items, n for exactly n; each item read and checked alike.
+    in_file : bool
+        False for a field the reader's caller fills in (not a key of this table).
+    """
+    if "optional" not in metadata:
+        metadata["optional"] = default is None
+    if metadata.get("kind", "quantity") not in KINDS:
+        raise ValueError(f"unknown schema kind {metadata['kind']!r}")
+    return dataclasses.field(
+        default=default, default_factory=default_factory, metadata={_SCHEMA: Spec(**metadata)}
+    )
+
+
+@dataclass(frozen=True)
+class _Field:
+    name: str
+    key: str
+    path: str
+    spec: Spec
+    bound: Bound | None
+    row: bool
+    required: bool
+    default: object
+
+
+def _join(section: str, key: str) -> str:
+    return f"{section}.{key}" if section else key
+
+
+@functools.cache
+def fields_of(cls) -> tuple[_Field, ...]:
+    """The schema fields of a record class, their keys, file paths and resolved bounds."""
+    section = getattr(cls, "TOML_SECTION", "")
+    out = []
+    for f in dataclasses.fields(cls):
+        s = f.metadata.get(_SCHEMA)
+        if s is None:
+            continue
+        key = s.key or f.name
+        path = _join(section, key)
+        bound = s.bound
+        row = bound is True or isinstance(bound, str)
+        if bound is True:
+            bound = bound_for(path)
+        elif isinstance(bound, str):
+            bound = bound_for(bound)
+        if isinstance(bound, Bound):
+            s = dataclasses.replace(
+                s,
+                dimension=bound.dimension if s.dimension == "dimensionless" else s.dimension,
+                unit=s.unit if s.unit is not None else bound.unit,
+            )
+        default = f.default
+        if f.default_factory is not MISSING:
+            default = f.default_factory()
+        required = f.default is MISSING and f.default_factory is MISSING
+        out.append(_Field(f.name, key, path, s, bound, row, required, default))
+    return tuple(out)
+
+
+def _field_named(cls, name: str) -> _Field | None:
+    return next((f for f in fields_of(cls) if f.name == name), None)
+
+
+# --------------------------------------------------------------------------------------------------
+# Reading
+# --------------------------------------------------------------------------------------------------
+
+
+def _describe(s: Spec) -> str:
+    """What one item of a field is, for messages (``quantities of length, e.g. "1 mm"``)."""
+    if s.kind == "quantity":
+        if s.dimension == "dimensionless":
+            return "numbers"
+        return f'quantities of {s.dimension}, e.g. "1 {s.unit or SI_UNITS[s.dimension]}"'
+    if s.kind == "temperature":
+        return 'temperatures, e.g. "-40 degC"'
+    return {"integer": "whole numbers", "text": "text strings", "bool": "true or false"}.get(
+        s.kind, "numbers"
+    )
+
+
+def _convert(s: Spec, raw, path: str):
+    """One file value in SI (parsed, type-checked; limits are the validator's)."""
+    if s.items is not None:
+        if not isinstance(raw, (list, tuple)) or (s.items and len(raw) != s.items):
+            count = {0: "a list of", 2: "two"}.get(s.items, f"a list of {s.items}")
+            raise DesignError(path, raw, f"{count} {_describe(s)}")
+        one = dataclasses.replace(s, items=None)
+        return tuple(_convert(one, r, f"{path}[{j}]") for j, r in enumerate(raw))
+    if s.kind == "quantity":
+        return parse_quantity(raw, s.dimension, path)
+    if s.kind == "temperature":
+        return parse_temperature(raw, path)
+    if s.kind == "custom":
+        return s.read(raw, path)
+    if s.kind == "number":
+        if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+            raise DesignError(path, raw, "a number")
+        return float(raw)
+    if s.kind == "integer" and (isinstance(raw, bool) or not isinstance(raw, int)):
+        raise DesignError(path, raw, "a whole number")
+    if s.kind == "text" and not isinstance(raw, str):
+        raise DesignError(path, raw, f"one of {list(s.choices)}" if s.choices else "a text string")
+    if s.kind == "bool" and not isinstance(raw, bool):
+        raise DesignError(path, raw, "true or false")
+    return raw
+
+
+def _lookup(table: Mapping, key: str):
+    node = table
+    for part in key.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return MISSING
+        node = node[part]
+    return node
+
+
+def check_keys(table, section: str, known, notes=NOTE_KEYS) -> None:
+    """DesignError for a ``table`` that is no table or holds a key outside ``known`` (dotted keys
+    name sub-tables, checked alike); the message lists the known keys of that level."""
+    if not isinstance(table, Mapping):
+        raise DesignError(section or "file", table, "a table (section) of key = value lines")
+    levels: dict[str, set] = {}
+    for key in known:
+        head, _, tail = key.partition(".")
+        levels.setdefault(head, set())
+        if tail:
+            levels[head].add(tail)
+    names = sorted({*levels, *notes})
+    for key, value in table.items():
+        if key not in levels and key not in notes:
+            raise DesignError(_join(section, key), value, f"one of the known keys {names}")
+        if levels.get(key):
+            check_keys(value, _join(section, key), levels[key], notes)
+
+
+def read(cls, table, section: str | None = None, *, values: Mapping | None = None, notes=NOTE_KEYS):
+    """A record of class ``cls`` from a parsed TOML table (units as text).
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields carry :func:`spec` metadata.
+    table : Mapping
+        The parsed table.
+    section : str
+        Its path in the file, for messages (default ``cls.TOML_SECTION``).
+    values : Mapping
+        Fields set by the caller (read elsewhere, or defaults the file may override).
+    notes : tuple of str
+        Keys allowed besides the fields (``source``, ``note``).
+
+    Raises
+    ------
+    DesignError
+        ``section.key`` of an unknown key (with the known ones), a missing required key, a bad
+        unit or type, or a value the record refuses; a value is quoted as the file writes it.
+    """
+    section = getattr(cls, "TOML_SECTION", "") if section is None else section
+    known = [f for f in fields_of(cls) if f.spec.in_file]
+    check_keys(table, section, [f.key for f in known], notes)
+    out = dict(values or {})
+    texts = {}
+    for f in known:
+        path = _join(section, f.key)
+        raw = _lookup(table, f.key)
+        if raw is MISSING:
+            if f.required and f.name not in out:
+                raise DesignError(path, "nothing", "this required field")
+            continue
+        out[f.name] = _convert(f.spec, raw, path)
+        if isinstance(raw, str):
+            texts[path] = raw
+        elif isinstance(raw, list):
+            texts.update({f"{path}[{j}]": r for j, r in enumerate(raw) if isinstance(r, str)})
+    return _as_written(lambda: cls(**out), texts)
+
+
+def _as_written(build, texts: Mapping):
+    """``build()``, an error about a value read from text quoting that text (not its SI value)."""
+    try:
+        return build()
+    except MrshockError as exc:
+        if exc.field in texts and exc.value != texts[exc.field]:
+            raise type(exc)(exc.field, texts[exc.field], exc.expected) from None
+        raise
+
+
+# --------------------------------------------------------------------------------------------------
+# Writing
+# --------------------------------------------------------------------------------------------------
+
+
+def _format(s: Spec, value):
+    if s.items is not None:
+        one = dataclasses.replace(s, items=None)
+        return [_format(one, v) for v in value]
+    if s.kind == "quantity":
+        if s.dimension == "dimensionless":
+            return value if isinstance(value, int) and not isinstance(value, bool) else float(value)
+        return format_quantity(value, s.unit or SI_UNITS[s.dimension], s.dimension)
+    if s.kind == "temperature":
+        return format_temperature(value)
+    if s.kind == "custom":
+        return s.write(value)
+    return value
+
+
+def write(obj, *, defaults: bool = False) -> dict:
+    """The TOML table of a record (inverse of :func:`read`): quantities as text in their units.
+
+    ``defaults=False`` leaves out the fields equal to their default (and None); True writes every
+    field that is not None."""
+    out: dict = {}
+    for f in fields_of(type(obj)):
+        if not f.spec.in_file:
+            continue
+        value = getattr(obj, f.name)
+        if value is None or (not defaults and not f.required and _equal(value, f.default)):
+            continue
+        node = out
+        *parents, leaf = f.key.split(".")
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = _format(f.spec, value)
+    return out
+
+
+def _equal(a, b) -> bool:
+    try:
+        return bool(a == b)
+    except (TypeError, ValueError):  # arrays
+        return False
+
+
+# --------------------------------------------------------------------------------------------------
+# Validation
+# --------------------------------------------------------------------------------------------------
+
+
+def _shown(s: Spec, value) -> object:
+    if s.kind == "quantity" and s.dimension != "dimensionless":
+        return f"{value:g} {SI_UNITS[s.dimension]}".strip()
+    return value
+
+
+def _limits_text(s: Spec) -> str:
+    if s.expected:
+        return s.expected
+    if s.above == 0 and s.below is None and s.at_most is None:
+        return "a positive value"
+    parts = [
+        f"{op} {limit:g}"
+        for op, limit in ((">", s.above), (">=", s.at_least), ("<", s.below), ("<=", s.at_most))
+        if limit is not None
+    ]
+    what = "a whole number" if s.kind == "integer" else "a value"
+    return f"{what} {' and '.join(parts)}"
+
+
+def _check(f: _Field, s: Spec, value, path: str) -> None:
+    if value is None:
+        if not s.optional:
+            raise DesignError(path, None, "a value (this field is not optional)")
+        return
+    if s.items is not None:
+        if not isinstance(value, (list, tuple)) or (s.items and len(value) != s.items):
+            raise DesignError(path, value, f"{'two' if s.items == 2 else 'a list of'} values")
+        if not value:
+            raise DesignError(path, [], "at least one value")
+        one = dataclasses.replace(s, items=None)
+        for j, v in enumerate(value):
+            _check(f, one, v, f"{path}[{j}]")
+        return
+    if s.kind in ("text", "bool", "custom"):
+        if s.kind == "bool" and not isinstance(value, bool):
+            raise DesignError(path, value, "true or false")
+        if s.kind == "text" and not isinstance(value, str):
+            raise DesignError(path, value, "a text string")
+        if s.choices and value not in s.choices:
+            raise DesignError(path, value, f"one of {list(s.choices)}")
+        return
+    b = f.bound
+    row = b is not None and f.row
+    if s.kind == "integer":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise DesignError(path, value, "a whole number")
+    elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        if row:
+            check_hard(b.field + path.removeprefix(f.path), value)
+        unit = SI_UNITS.get(s.dimension) if s.kind == "quantity" else "K"
+        raise DesignError(path, value, f"a finite number{f' in {unit}' if unit else ''} (SI)")
+    if s.choices and value not in s.choices:
+        raise DesignError(path, value, f"one of {list(s.choices)}")
+    ok = (
+        (s.above is None or value > s.above)
+        and (s.at_least is None or value >= s.at_least)
+        and (s.below is None or value < s.below)
+        and (s.at_most is None or value <= s.at_most)
+    )
+    if not ok:
+        raise DesignError(path, _shown(s, value), _limits_text(s))
+    if b is None:
+        return
+    if row:
+        check_hard(b.field + path.removeprefix(f.path), value)
+    elif not b.hard[0] <= value <= b.hard[1]:
+        raise DesignError(path, b.text(value), b.reason)
+    if s.warn and not b.plausible[0] <= value <= b.plausible[1]:
+        warnings.warn(
+            f"{path} = {b.text(value)} is unusual (usual: {b.usual})",
+            ModelRangeWarning,
+            stacklevel=5,
+        )
+
+
+def validate(obj) -> None:
+    """Check every schema field of a record (types, finiteness, limits, bounds, choices, None);
+    called from the record's ``__post_init__``. Raises DesignError (BoundsError outside a
+    :data:`~mrshock.bounds.BOUNDS` row) naming ``section.key``."""
+    for f in fields_of(type(obj)):
+        _check(f, f.spec, getattr(obj, f.name), f.path)
+
+
+# --------------------------------------------------------------------------------------------------
+# Updating
+# --------------------------------------------------------------------------------------------------
+
+
+def merge_changes(changes: Mapping | None, kw: Mapping) -> dict:
+    """``changes`` and keyword changes as one mapping of dotted paths (a path given twice is an
+    error)."""
+    merged = dict(changes or {})
+    for key, value in kw.items():
+        if key in merged:
+            raise DesignError(key, value, "each field changed once (given twice)")
+        merged[key] = value
+    return merged
+
+
+def updated(obj, changes: Mapping[str, object] | None = None, /, **kw):
+    """A copy of record ``obj`` with fields replaced, validated again.
+
+    ``changes`` maps dotted paths into nested records (``{"geometry.orifice_gap": 1e-3}``);
+    keywords name fields of ``obj`` itself. A value is SI, or text with a unit as in a file
+    (``"3 mm"``, ``["5 mm", "10 mm"]``). All changes of one record are made at once, so changes
+    that only fit together (pole lengths and coil count) are valid together. ``None`` is an
+    error unless the field is optional.
+
+    Raises
+    ------
+    DesignError
+        An unknown path (with the known fields), a bad unit, None for a required field, or a
+        value the record refuses (named by its file path).
+    """
+    tree: dict = {}
+    for path, value in merge_changes(changes, kw).items():
+        *parents, leaf = path.split(".")
+        node = tree
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise DesignError(path, value, "not both a field and a part of it")
+        if isinstance(node.get(leaf), dict):
+            raise DesignError(path, value, "not both a field and a part of it")
+        node[leaf] = (path, value)
+    return _replace(obj, tree)
+
+
+def _replace(obj, tree: Mapping):
+    names = [f.name for f in dataclasses.fields(obj)]
+    values, texts = {}, {}
+    for name, sub in tree.items():
+        current = getattr(obj, name, None)
+        if name not in names or (isinstance(sub, dict) and not dataclasses.is_dataclass(current)):
+            while not isinstance(sub, tuple):
+                sub = next(iter(sub.values()))
+            raise DesignError(
+                sub[0], sub[1], f"a dotted path to a field of {type(obj).__name__}, one of {names}"
+            )
+        if isinstance(sub, dict):
+            values[name] = _replace(current, sub)
+            continue
+        path, value = sub
+        f = _field_named(type(obj), name)
+        if value is None:
+            optional = f.spec.optional if f is not None else _default(obj, name) is None
+            if not optional:
+                where = f.path if f is not None else path
+                raise DesignError(where, None, "a value (this field is not optional)")
+        elif f is not None and f.spec.kind in ("quantity", "temperature"):
+            text = isinstance(value, str) or (
+                isinstance(value, (list, tuple)) and any(isinstance(v, str) for v in value)
+            )
+            if text:
+                s = f.spec
+                if s.items is not None and not isinstance(value, (list, tuple)):
+                    raise DesignError(f.path, value, f"a list of {_describe(s)}")
+                if s.items is not None:
+                    value = tuple(
+                        v
+                        if not isinstance(v, str)
+                        else _convert(dataclasses.replace(s, items=None), v, f"{f.path}[{j}]")
+                        for j, v in enumerate(value)
+                    )
+                    texts.update(
+                        {f"{f.path}[{j}]": v for j, v in enumerate(sub[1]) if isinstance(v, str)}
+                    )
+                else:
+                    texts[f.path] = value
+                    value = _convert(s, value, f.path)
+        values[name] = value
+    return _as_written(lambda: dataclasses.replace(obj, **values), texts)
+
+
+def _default(obj, name: str):
+    f = next(f for f in dataclasses.fields(obj) if f.name == name)
+    return f.default if f.default is not MISSING else MISSING
+
+
+# --------------------------------------------------------------------------------------------------
+# Rewriting a user's file
+# --------------------------------------------------------------------------------------------------
+
+
+def same_value(old, new) -> bool:
+    """Whether two TOML values mean the same: equal, or the same quantity written differently
+    (``"0.290 Pa*s"`` and ``"0.29 Pa*s"``, ``"0.03 m"`` and ``"30 mm"``)."""
+    if isinstance(old, Mapping) and isinstance(new, Mapping):
+        return old.keys() == new.keys() and all(same_value(old[k], new[k]) for k in old)
+    if isinstance(old, list) and isinstance(new, list):
+        return len(old) == len(new) and all(same_value(a, b) for a, b in zip(old, new))
+    if type(old) is not type(new) and not {type(old), type(new)} <= {int, float}:
+        return False
+    if old == new:
+        return True
+    if not isinstance(old, str):
+        return False
+    from .units import registry
+
+    ureg = registry()
+    try:
+        a, b = ureg.Quantity(old.strip()), ureg.Quantity(new.strip())
+        if a.dimensionality != b.dimensionality:
+            return False
+        a, b = a.to_base_units().magnitude, b.to_base_units().magnitude
+    except Exception:
+        return False
+    return math.isclose(float(a), float(b), rel_tol=4e-16, abs_tol=0.0)
+
+
+def _merge_into(doc, data: Mapping) -> None:
+    import tomlkit
+
+    for key in [k for k in doc if k not in data]:
+        del doc[key]
+    for key, value in data.items():
+        if key not in doc:
+            doc[key] = value
+        elif isinstance(value, Mapping) and isinstance(doc[key], Mapping):
+            _merge_into(doc[key], value)
+        elif not same_value(doc[key].unwrap() if hasattr(doc[key], "unwrap") else doc[key], value):
+            doc[key] = tomlkit.item(value) if not isinstance(value, Mapping) else value
+
+
+def rewrite_toml(data: Mapping, based_on: str) -> str:
+    """TOML text of ``data`` written over the user's file text ``based_on``: its comments, order
+    and layout kept, each value that means the same kept as written, only the changed values
+    changed (keys ``data`` lacks are removed, new keys added at the end of their table)."""
+    import tomlkit
+
+    doc = tomlkit.parse(based_on)
+    _merge_into(doc, data)
+    return tomlkit.dumps(doc)
+
+
+def write_toml(data: Mapping, path: str | Path, based_on: str | Path | None = None) -> Path:
+    """Write a TOML table to ``path``; with ``based_on`` (the text or path of the user's file the
+    data came from) through :func:`rewrite_toml`, so the user's comments survive."""
+    path = Path(path)
+    if based_on is None:
+        import tomli_w
+
+        text = tomli_w.dumps(dict(data))
+    else:
+        if isinstance(based_on, Path):
+            based_on = based_on.read_text(encoding="utf-8")
+        text = rewrite_toml(data, based_on)
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+__all__ = [
+    "NOTE_KEYS",
+    "Spec",
+    "check_keys",
+    "fields_of",
+    "read",
+    "rewrite_toml",
+    "same_value",
+    "spec",
+    "updated",
+    "validate",
+    "write",
+    "write_toml",
+]
