@@ -384,9 +384,10 @@ def test_rig_file_as_design_says_where_it_goes():
 
 def test_rig_sections_are_the_rig_loaders():
     from mrshock.design import RIG_SECTIONS
-    from mrshock.droptest.rig import _FIELDS
+    from mrshock.droptest.rig import Rig
+    from mrshock.schema import fields_of
 
-    rig_sections = {section for section, _ in _FIELDS}
+    rig_sections = {f.key.split(".")[0] for f in fields_of(Rig) if "." in f.key}
     assert set(RIG_SECTIONS) <= rig_sections
     assert "geometry" not in rig_sections
 

@@ -9,6 +9,7 @@ a fit is never extrapolated silently (NOTES item 11).
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -181,3 +182,108 @@ def validate_curve(curve: Curve, field: str, *, zero_at_origin: bool = False) ->
             )
     if zero_at_origin and lo > 0:
         raise DesignError(f"{field}.range", lo, "a range that starts at 0")
+
+
+# --------------------------------------------------------------------------------------------------
+# Curves in files: the specialised reader and writer the schema calls (mrshock.schema, kind custom)
+# --------------------------------------------------------------------------------------------------
+
+
+def _numbers(values) -> bool:
+    return isinstance(values, list) and all(
+        isinstance(c, (int, float)) and not isinstance(c, bool) for c in values
+    )
+
+
+def read_range(table, path: str, x_name: str, x_dim: str) -> tuple[float, float]:
+    """``{x_name}_range`` of a curve table: two quantities, each within its hard bounds."""
+    from .bounds import check_hard, has_bound
+    from .units import parse_quantity
+
+    key = f"{path}.{x_name}_range"
+    rng = table.get(f"{x_name}_range")
+    if rng is None:
+        raise DesignError(key, "nothing", "this required field")
+    if not isinstance(rng, list) or len(rng) != 2:
+        raise DesignError(key, rng, 'two quantities, e.g. ["0 A", "1.5 A"]')
+    out = []
+    for r in rng:
+        value = parse_quantity(r, x_dim, key)
+        out.append(check_hard(key, value, r) if has_bound(key) else value)
+    return out[0], out[1]
+
+
+def read_curve(table, path: str, x_name: str, x_dim: str, y_name: str, y_dim: str) -> Curve:
+    """A property curve from its TOML table at ``path`` (``fluid.yield_stress``): ``kind =
+    "polynomial"`` (``coefficients`` in ascending powers of x in ``{x_name}_unit``, giving y in
+    ``{y_name}_unit``, and ``{x_name}_range``) or ``"table"`` (lists ``x_name`` and ``y_name``).
+    Checked against the hard bounds (:func:`mrshock.bounds.check_curve`) and for shape
+    (:func:`validate_curve`). Raises DesignError naming ``path.key``."""
+    from .bounds import check_curve
+    from .schema import check_keys
+    from .units import parse_quantity
+
+    if not isinstance(table, Mapping):
+        raise DesignError(path, table, "a table (section) of key = value lines")
+    kind = table.get("kind")
+    shape = {"polynomial": ["coefficients", f"{x_name}_range"], "table": [x_name, y_name]}
+    if kind not in shape:
+        raise DesignError(f"{path}.kind", kind, '"polynomial" or "table"')
+    check_keys(table, path, ["kind", f"{x_name}_unit", f"{y_name}_unit", *shape[kind]])
+    scales = []
+    for name, dim in ((x_name, x_dim), (y_name, y_dim)):
+        unit = table.get(f"{name}_unit")
+        if not isinstance(unit, str):
+            raise DesignError(f"{path}.{name}_unit", unit, "a text string")
+        scales.append((unit, parse_quantity(f"1 {unit}", dim, f"{path}.{name}_unit")))
+    (x_unit, x_scale), (y_unit, y_scale) = scales
+    if kind == "polynomial":
+        coefs = table.get("coefficients")
+        if not _numbers(coefs):
+            raise DesignError(f"{path}.coefficients", coefs, "a list of numbers, ascending powers")
+        curve = PolynomialCurve(
+            tuple(float(c) for c in coefs),
+            read_range(table, path, x_name, x_dim),
+            x_unit,
+            y_unit,
+            x_scale,
+            y_scale,
+        )
+    else:
+        xs, ys = table.get(x_name), table.get(y_name)
+        for key, vals in ((x_name, xs), (y_name, ys)):
+            if not _numbers(vals):
+                raise DesignError(f"{path}.{key}", vals, f"a list of numbers in {key}_unit")
+        curve = TableCurve(
+            tuple(x * x_scale for x in xs),
+            tuple(y * y_scale for y in ys),
+            x_unit,
+            y_unit,
+            x_scale,
+            y_scale,
+        )
+    check_curve(curve, path, x_name, y_name)
+    validate_curve(curve, path, zero_at_origin=True)
+    return curve
+
+
+def write_curve(curve: Curve, x_name: str, x_dim: str, y_name: str) -> dict:
+    """The TOML table of a curve (inverse of :func:`read_curve`), numbers in the curve's units."""
+    from .units import format_quantity
+
+    d: dict = {"kind": curve.kind, f"{x_name}_unit": curve.x_unit, f"{y_name}_unit": curve.y_unit}
+    if isinstance(curve, PolynomialCurve):
+        d["coefficients"] = list(curve.coefficients)
+        d[f"{x_name}_range"] = [format_quantity(v, curve.x_unit, x_dim) for v in curve.x_range]
+    else:
+        d[x_name] = [_in_unit(x, curve.x_scale) for x in curve.x]
+        d[y_name] = [_in_unit(y, curve.y_scale) for y in curve.y]
+    return d
+
+
+def _in_unit(value: float, scale: float) -> float:
+    """``value`` [SI] in a unit of SI value ``scale``, as the shortest number that reads back
+    (times ``scale``) to exactly ``value``: 166.3 Pa in kPa is 0.1663, not 0.16630000000000003."""
+    from .units import shortest_text
+
+    return float(shortest_text(value / scale, lambda t: float(t) * scale == value))

@@ -8,14 +8,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
+from . import schema
 from ._builtin import kang2021_coefficients
-from .bounds import check_curve, check_hard
-from .curves import Curve, PolynomialCurve, TableCurve, validate_curve
+from .bounds import check_curve
+from .curves import Curve, PolynomialCurve, TableCurve, read_curve, validate_curve, write_curve
 from .errors import DesignError, RangeError
+from .schema import spec
 
 #: Eq 35 coefficients, ascending powers of H in kA/m, result in Pa (MRF-140CG at 23 degC, §3.1):
 #: (166.3, 298.5, 0.900, -0.005), read from the built-in design (kang2021.toml is the one source).
@@ -148,23 +152,29 @@ class FluidTemperature:
     source : str
     """
 
-    activation: float
-    yield_stress_coefficient: float = 0.0
-    valid_range: tuple[float, float] = MRF140CG_TEMPERATURE_RANGE
-    operating_range: tuple[float, float] | None = None
-    source: str = ""
+    TOML_SECTION: ClassVar[str] = "fluid.temperature_dependence"
+
+    activation: float = spec(
+        dimension="temperature",
+        unit="K",
+        at_least=0,
+        expected="an activation temperature >= 0 K (viscosity falls as the temperature rises)",
+        doc="B of Andrade's law",
+    )
+    yield_stress_coefficient: float = spec(
+        0.0, dimension="inverse_temperature", unit="1/K", at_least=0, doc="k of exp(-k (T - T_0))"
+    )
+    valid_range: tuple[float, float] = spec(
+        MRF140CG_TEMPERATURE_RANGE, kind="temperature", items=2, key="range", doc="valid T"
+    )
+    operating_range: tuple[float, float] | None = spec(
+        None, kind="temperature", items=2, doc="fluid temperatures `mrshock check` evaluates"
+    )
+    source: str = spec("", kind="text", doc="where the model comes from")
 
     def __post_init__(self):
         path = "fluid.temperature_dependence"
-        if not (math.isfinite(self.activation) and self.activation >= 0):
-            raise DesignError(
-                f"{path}.activation",
-                self.activation,
-                "an activation temperature >= 0 K (viscosity falls as the temperature rises)",
-            )
-        k = self.yield_stress_coefficient
-        if not (math.isfinite(k) and k >= 0):
-            raise DesignError(f"{path}.yield_stress_coefficient", k, "a coefficient >= 0 1/K")
+        schema.validate(self)
         lo, hi = self.valid_range
         if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
             raise DesignError(
@@ -179,6 +189,22 @@ class FluidTemperature:
                     f"an increasing pair within the model's range {lo - 273.15:g} to "
                     f"{hi - 273.15:g} degC",
                 )
+
+
+def read_fluid_temperature(table, path: str = FluidTemperature.TOML_SECTION) -> FluidTemperature:
+    """``[fluid.temperature_dependence]`` of a design file: ``kind = "andrade"`` (the only
+    model) and the fields of :class:`FluidTemperature` (:func:`mrshock.schema.read`)."""
+    if not isinstance(table, Mapping):
+        raise DesignError(path, table, "a table (section) of key = value lines")
+    kind = table.get("kind", "andrade")
+    if kind != "andrade":
+        raise DesignError(f"{path}.kind", kind, '"andrade" (mu = mu_0 exp(B (1/T - 1/T_0)))')
+    return schema.read(FluidTemperature, {k: v for k, v in table.items() if k != "kind"}, path)
+
+
+def write_fluid_temperature(model: FluidTemperature) -> dict:
+    """The TOML table of a temperature model (inverse of :func:`read_fluid_temperature`)."""
+    return {"kind": "andrade", **schema.write(model, defaults=True)}
 
 
 def _scaled_curve(curve: Curve, factor: float) -> Curve:
@@ -220,21 +246,38 @@ class MRFluid:
     exactly.
     """
 
-    name: str
-    density: float
-    plastic_viscosity: float
-    initial_yield_stress: float
-    yield_stress_curve: Curve
-    temperature: float = REFERENCE_TEMPERATURE
-    temperature_dependence: FluidTemperature | None = None
+    TOML_SECTION: ClassVar[str] = "fluid"
+
+    name: str = spec(kind="text", doc="the fluid's name (default in files: MR fluid)")
+    density: float = spec(bound=True, doc="rho")
+    plastic_viscosity: float = spec(bound=True, doc="mu")
+    initial_yield_stress: float = spec(bound=True, doc="tau_0")
+    yield_stress_curve: Curve = spec(
+        kind="custom",
+        key="yield_stress",
+        read=lambda table, path: read_curve(table, path, "field", "field", "stress", "stress"),
+        write=lambda curve: write_curve(curve, "field", "field", "stress"),
+        doc="tau_y(H) (Eq 35)",
+    )
+    temperature: float = spec(
+        REFERENCE_TEMPERATURE,
+        kind="temperature",
+        above=0,
+        expected="a temperature above 0 K",
+        doc="T at which the values hold",
+    )
+    temperature_dependence: FluidTemperature | None = spec(
+        None,
+        kind="custom",
+        read=read_fluid_temperature,
+        write=write_fluid_temperature,
+        doc="[fluid.temperature_dependence]: Andrade's law",
+    )
 
     def __post_init__(self):
-        for name in ("density", "plastic_viscosity", "initial_yield_stress"):
-            check_hard(f"fluid.{name}", getattr(self, name))
+        schema.validate(self)
         check_curve(self.yield_stress_curve, "fluid.yield_stress", "field", "stress")
         validate_curve(self.yield_stress_curve, "fluid.yield_stress", zero_at_origin=True)
-        if not (np.isfinite(self.temperature) and self.temperature > 0):
-            raise DesignError("fluid.temperature", self.temperature, "a temperature above 0 K")
         if self.temperature_dependence is not None:
             self._check_temperature(self.temperature, "fluid.temperature")
 

@@ -8,10 +8,12 @@ in compression the valve reads: entry (length L_e), then poles and coils alterna
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import ClassVar
 
-from .bounds import check_hard
+from . import schema
 from .errors import DesignError, GeometryError
+from .schema import spec
 
 #: Relative slack on geometric inequalities, for dimensions written with few digits.
 GEOMETRY_TOLERANCE = 1e-9
@@ -66,35 +68,25 @@ class Coil:
         geometry (:func:`mrshock.coil.default_thermal_resistance`).
     """
 
-    count: int
-    turns: int
-    wire_diameter: float
-    inner_diameter: float
-    height: float
-    supply_voltage: float = 28.0
-    temperature_limit: float = 428.15
-    thermal_resistance: float | None = None
+    TOML_SECTION: ClassVar[str] = "coil"
+
+    count: int = spec(kind="integer", at_least=0, doc="coils between the poles")
+    turns: int = spec(kind="integer", at_least=0, bound=True, doc="N_turn per coil")
+    wire_diameter: float = spec(bound=True, doc="d_coil")
+    inner_diameter: float = spec(bound=True, doc="D_coil")
+    height: float = spec(bound=True, doc="h_coil")
+    supply_voltage: float = spec(28.0, dimension="voltage", unit="V", above=0, doc="V")
+    temperature_limit: float = spec(
+        428.15, kind="temperature", above=0, doc="insulation hot-spot limit"
+    )
+    thermal_resistance: float | None = spec(
+        None, dimension="thermal_resistance", unit="K/W", above=0, doc="R_th winding to ambient"
+    )
 
     def __post_init__(self):
-        for name in ("count", "turns"):
-            value = getattr(self, name)
-            if not (isinstance(value, int) and not isinstance(value, bool) and value >= 0):
-                raise DesignError(f"coil.{name}", value, "a whole number >= 0")
+        schema.validate(self)
         if self.count > 0 and self.turns < 1:
             raise DesignError("coil.turns", self.turns, "at least 1 turn when coils are present")
-        check_hard("coil.turns", self.turns)
-        for name in ("wire_diameter", "inner_diameter", "height"):
-            check_hard(f"coil.{name}", getattr(self, name))
-        for name, unit in (
-            ("supply_voltage", "V"),
-            ("temperature_limit", "K"),
-            ("thermal_resistance", "K/W"),
-        ):
-            value = getattr(self, name)
-            if value is not None and not (
-                isinstance(value, (int, float)) and math.isfinite(value) and value > 0
-            ):
-                raise DesignError(f"coil.{name}", value, f"a positive finite value in {unit}")
 
     @property
     def copper_area(self) -> float:
@@ -120,24 +112,21 @@ class Geometry:
     coil : Coil
     """
 
-    orifice_diameter: float
-    orifice_gap: float
-    bypass_diameter: float
-    bypass_gap: float
-    valve_length: float
-    entry_length: float
-    pole_lengths: tuple[float, ...]
-    strut_inner_diameter: float
-    piston_outer_diameter: float
-    coil: Coil
+    TOML_SECTION: ClassVar[str] = "geometry"
+
+    orifice_diameter: float = spec(bound=True, doc="D_o")
+    orifice_gap: float = spec(bound=True, doc="t_o")
+    bypass_diameter: float = spec(bound=True, doc="D_b")
+    bypass_gap: float = spec(bound=True, doc="t_b")
+    valve_length: float = spec(bound=True, doc="L")
+    entry_length: float = spec(bound=True, doc="L_e")
+    pole_lengths: tuple[float, ...] = spec(bound=True, items=0, doc="L_p,j in flow order")
+    strut_inner_diameter: float = spec(bound=True, doc="D_1")
+    piston_outer_diameter: float = spec(bound=True, doc="D_2")
+    coil: Coil = field(metadata={"doc": "the [coil] section: a record of its own"})
 
     def __post_init__(self):
-        for name in LENGTH_FIELDS:
-            check_hard(f"geometry.{name}", getattr(self, name))
-        if len(self.pole_lengths) == 0:
-            raise DesignError("geometry.pole_lengths", [], "at least one pole length")
-        for j, lp in enumerate(self.pole_lengths):
-            check_hard(f"geometry.pole_lengths[{j}]", lp)
+        schema.validate(self)
         self._check_fit()
 
     def _check_fit(self):

@@ -160,7 +160,8 @@ def fields_of(cls) -> tuple[_Field, ...]:
     return tuple(out)
 
 
-def _field_named(cls, name: str) -> _Field | None:
+def field_named(cls, name: str) -> _Field | None:
+    """The schema field of ``cls`` called ``name`` (None if it has no schema metadata)."""
     return next((f for f in fields_of(cls) if f.name == name), None)
 
 
@@ -301,7 +302,10 @@ def _format(s: Spec, value):
     if s.kind == "quantity":
         if s.dimension == "dimensionless":
             return value if isinstance(value, int) and not isinstance(value, bool) else float(value)
-        return format_quantity(value, s.unit or SI_UNITS[s.dimension], s.dimension)
+        text = format_quantity(value, s.unit or SI_UNITS[s.dimension], s.dimension)
+        if parse_quantity(text, s.dimension, text) != value:  # no decimal in the unit is exact
+            text = f"{float(value)!r} {SI_UNITS[s.dimension]}"
+        return text
     if s.kind == "temperature":
         return format_temperature(value)
     if s.kind == "custom":
@@ -485,7 +489,7 @@ def _replace(obj, tree: Mapping):
             values[name] = _replace(current, sub)
             continue
         path, value = sub
-        f = _field_named(type(obj), name)
+        f = field_named(type(obj), name)
         if value is None:
             optional = f.spec.optional if f is not None else _default(obj, name) is None
             if not optional:
@@ -597,6 +601,7 @@ __all__ = [
     "NOTE_KEYS",
     "Spec",
     "check_keys",
+    "field_named",
     "fields_of",
     "read",
     "rewrite_toml",

@@ -20,195 +20,117 @@ from __future__ import annotations
 import functools
 import math
 import warnings
-from dataclasses import dataclass, fields, replace
+from dataclasses import MISSING, dataclass
 from importlib.resources import as_file, files
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
+from .. import schema
+from ..bounds import Bound
 from ..errors import DesignError, InputError, ModelRangeWarning
 from ..paper import GRAVITY
-from ..units import parse_quantity
+from ..schema import spec
+from ..units import SI_UNITS
 
 #: Names of the built-in rigs (files ``rigs/<name>.toml`` in this package).
 BUILTIN_RIGS = ("kang2021",)
-
-# (section, key) -> (dimension, attribute, required)
-_FIELDS = {
-    ("", "gravity"): ("acceleration", "gravity", False),
-    ("masses", "sprung"): ("mass", "sprung_mass", True),
-    ("masses", "unsprung"): ("mass", "unsprung_mass", True),
-    ("masses", "lift_fraction"): ("dimensionless", "lift_fraction", False),
-    ("gas", "charge_pressure"): ("pressure", "charge_pressure", True),
-    ("gas", "volume"): ("volume", "gas_volume", True),
-    ("gas", "polytropic_exponent"): ("dimensionless", "polytropic_exponent", True),
-    ("gas", "atmospheric_pressure"): ("pressure", "atmospheric_pressure", False),
-    ("strut", "travel"): ("length", "strut_travel", True),
-    ("strut", "stroke_limit"): ("length", "stroke_limit", True),
-    ("strut", "stop_stiffness"): ("stiffness", "stop_stiffness", True),
-    ("strut", "stop_damping"): ("contact_damping", "stop_damping", False),
-    ("strut", "top_stop_stiffness"): ("stiffness", "top_stop_stiffness", False),
-    ("strut", "top_stop_damping"): ("contact_damping", "top_stop_damping", False),
-    ("strut", "friction"): ("force", "friction", False),
-    ("strut", "smoothing_velocity"): ("velocity", "smoothing_velocity", False),
-    ("tire", "reference_force"): ("force", "tire_reference_force", True),
-    ("tire", "reference_deflection"): ("length", "tire_reference_deflection", True),
-    ("tire", "exponent"): ("dimensionless", "tire_exponent", True),
-    ("tire", "damping"): ("damping", "tire_damping", False),
-    ("coil", "time_constant"): ("time", "coil_time_constant", False),
-}
-
-
-#: Rig attribute -> its path in a rig file (``gas_volume`` -> ``rig.gas.volume``).
-_PATHS = {
-    attr: f"rig.{section}.{key}" if section else f"rig.{key}"
-    for (section, key), (_, attr, _) in _FIELDS.items()
-}
-_DIMENSIONS = {attr: dim for (_, _), (dim, attr, _) in _FIELDS.items()}
-
-_POSITIVE = (
-    "sprung_mass",
-    "unsprung_mass",
-    "gas_volume",
-    "polytropic_exponent",
-    "strut_travel",
-    "stroke_limit",
-    "stop_stiffness",
-    "top_stop_stiffness",
-    "tire_reference_force",
-    "tire_reference_deflection",
-    "tire_exponent",
-    "atmospheric_pressure",
-    "gravity",
-)
-_NON_NEGATIVE = (
-    "stop_damping",
-    "top_stop_damping",
-    "friction",
-    "smoothing_velocity",
-    "tire_damping",
-    "coil_time_constant",
-    "charge_pressure",
-)
 
 #: Stiffness [N/m] of a steel slug 1 mm long and 50 cm^2 in section, E A / L with E = 210 GPa:
 #: no end stop of a landing-gear strut is stiffer.
 STEEL_SLUG_STIFFNESS = 210e9 * 50e-4 / 1e-3
 
-#: Bounds of an end-stop stiffness [N/m] (layout of :data:`_BOUNDS`).
-_STOP_BOUNDS = (
-    0.0,
-    STEEL_SLUG_STIFFNESS,
+
+def _bound(path, dimension, hard, reason, plausible, usual) -> Bound:
+    """A rig field's limits (SI, messages in SI): an error outside ``hard``, a warning outside
+    ``plausible``."""
+    return Bound(path, dimension, SI_UNITS[dimension], 1.0, hard, plausible, reason, usual)
+
+
+_STOP = (
+    (0.0, STEEL_SLUG_STIFFNESS),
     f"a stop softer than a 1 mm steel slug of 50 cm^2 ({STEEL_SLUG_STIFFNESS:.3g} N/m)",
-    1e4,
-    1e9,
+    (1e4, 1e9),
     "1e4 to 1e9 N/m",
 )
-
-#: Plausibility bounds, SI: attribute -> (error below, error above, why, warn below, warn above,
-#: what is usual). Errors where physics (or any aircraft) rules a value out, warnings where the
-#: value is only unusual.
+_MASS_REASON = "a mass below 640 t (the heaviest aircraft ever flown, An-225, on one gear)"
 _BOUNDS = {
     "polytropic_exponent": (
-        1.0,
-        5.0 / 3.0,
+        (1.0, 5.0 / 3.0),
         "1 <= n <= 5/3: between isothermal (n = 1) and the adiabatic exponent of a monatomic "
         "gas (5/3, the largest of any gas)",
-        1.0,
-        1.4,
+        (1.0, 1.4),
         "nitrogen and air lie between isothermal (1.0) and adiabatic (1.4)",
     ),
-    "sprung_mass": (
-        0.0,
-        6.4e5,
-        "a mass below 640 t (the heaviest aircraft ever flown, An-225, on one gear)",
-        1.0,
-        5e4,
-        "1 kg to 50 t per gear",
-    ),
-    "unsprung_mass": (0.0, 1e5, "a mass below 100 t", 0.1, 5e3, "0.1 kg to 5 t per gear"),
-    "gas_volume": (0.0, 10.0, "a gas volume below 10 m^3", 0.0, 0.1, "below 100 L"),
+    "sprung_mass": ((0.0, 6.4e5), _MASS_REASON, (1.0, 5e4), "1 kg to 50 t per gear"),
+    "unsprung_mass": ((0.0, 1e5), "a mass below 100 t", (0.1, 5e3), "0.1 kg to 5 t per gear"),
+    "gas_volume": ((0.0, 10.0), "a gas volume below 10 m^3", (0.0, 0.1), "below 100 L"),
     "charge_pressure": (
-        0.0,
-        50e6,
+        (0.0, 50e6),
         "a charge below 50 MPa (above it nitrogen departs from the ideal-gas polytropic law "
         "by tens of per cent)",
-        0.0,
-        20e6,
+        (0.0, 20e6),
         "charges of oleo struts stay below about 20 MPa",
     ),
-    "strut_travel": (0.0, 5.0, "a travel below 5 m", 0.01, 1.0, "10 mm to 1 m"),
-    "stroke_limit": (0.0, 5.0, "a stroke limit below 5 m", 0.01, 1.0, "10 mm to 1 m"),
-    "stop_stiffness": _STOP_BOUNDS,
-    "top_stop_stiffness": _STOP_BOUNDS,
-    "stop_damping": (0.0, math.inf, "", 0.0, 1e10, "below 1e10 N s/m^2"),
-    "top_stop_damping": (0.0, math.inf, "", 0.0, 1e10, "below 1e10 N s/m^2"),
-    "tire_damping": (0.0, math.inf, "", 0.0, 1e5, "below 1e5 N s/m"),
-    "tire_reference_force": (0.0, 1e8, "a force below 100 MN", 10.0, 1e6, "10 N to 1 MN"),
+    "strut_travel": ((0.0, 5.0), "a travel below 5 m", (0.01, 1.0), "10 mm to 1 m"),
+    "stroke_limit": ((0.0, 5.0), "a stroke limit below 5 m", (0.01, 1.0), "10 mm to 1 m"),
+    "stop_stiffness": _STOP,
+    "top_stop_stiffness": _STOP,
+    "stop_damping": ((0.0, math.inf), "", (0.0, 1e10), "below 1e10 N s/m^2"),
+    "top_stop_damping": ((0.0, math.inf), "", (0.0, 1e10), "below 1e10 N s/m^2"),
+    "tire_damping": ((0.0, math.inf), "", (0.0, 1e5), "below 1e5 N s/m"),
+    "tire_reference_force": ((0.0, 1e8), "a force below 100 MN", (10.0, 1e6), "10 N to 1 MN"),
     "tire_reference_deflection": (
-        0.0,
-        1.0,
+        (0.0, 1.0),
         "a deflection below 1 m (the largest aircraft tires are about 0.5 m in section height)",
-        1e-3,
-        0.25,
+        (1e-3, 0.25),
         "1 to 250 mm",
     ),
     "tire_exponent": (
-        0.5,
-        3.0,
+        (0.5, 3.0),
         "0.5 <= p <= 3 (pneumatic tires stiffen about linearly to mildly progressively with "
         "deflection)",
-        0.9,
-        2.0,
+        (0.9, 2.0),
         "0.9 to 2",
     ),
     "smoothing_velocity": (
-        0.0,
-        1.0,
+        (0.0, 1.0),
         "a smoothing below 1 m/s (it must stay far below the drop's stroke velocities)",
-        0.0,
-        0.1,
+        (0.0, 0.1),
         "below 0.1 m/s (the jump is smoothed over v_eps; results converge as it shrinks)",
     ),
     "coil_time_constant": (
-        0.0,
-        10.0,
+        (0.0, 10.0),
         "a time constant below 10 s",
-        0.0,
-        0.5,
+        (0.0, 0.5),
         "below 0.5 s (coil L/R of MR dampers is 5 to 50 ms)",
     ),
     "atmospheric_pressure": (
-        0.0,
-        120e3,
+        (0.0, 120e3),
         "a pressure below 120 kPa (the highest sea-level pressure recorded is 108.4 kPa)",
-        50e3,
-        110e3,
+        (50e3, 110e3),
         "50 to 110 kPa",
     ),
     "gravity": (
-        0.0,
-        30.0,
+        (0.0, 30.0),
         "g below 30 m/s^2 (Jupiter's 24.8 m/s^2 is the largest in the solar system's planets)",
-        9.7,
-        9.9,
+        (9.7, 9.9),
         "9.7 to 9.9 m/s^2 on Earth",
     ),
-    "lift_fraction": (0.0, 1.0, "0 <= L < 1", 0.0, 2.0 / 3.0, "L <= 2/3 (FAR 23.725(b))"),
+    "lift_fraction": ((0.0, 1.0), "0 <= L < 1", (0.0, 2.0 / 3.0), "L <= 2/3 (FAR 23.725(b))"),
 }
 
 
-def field_path(attr: str) -> str:
-    """The rig file's path of a :class:`Rig` attribute (``"gas_volume"`` -> ``"rig.gas.volume"``)."""
-    return _PATHS.get(attr, f"rig.{attr}")
-
-
-def rig_value_text(rig, attr) -> str:
-    """A rig value as text with its SI unit (``"0.00045 m^3"``)."""
-    from ..units import SI_UNITS
-
-    unit = SI_UNITS[_DIMENSIONS[attr]] if attr in _DIMENSIONS else ""
-    return f"{getattr(rig, attr):g} {unit}".strip()
+def _value(name, key, dimension, unit, default=MISSING, positive=False, **kw):
+    """A rig field: file key (``"gas.volume"``), dimension, unit written, > 0 (``positive``) or
+    >= 0, and its bound if :data:`_BOUNDS` has one (an error outside the hard limits, a warning
+    outside the usual range)."""
+    bound = _bound(f"rig.{key}", dimension, *_BOUNDS[name]) if name in _BOUNDS else None
+    limits = {"above": 0.0} if positive else {"at_least": 0.0}
+    return spec(
+        default, key=key, dimension=dimension, unit=unit, bound=bound, warn=True, **limits, **kw
+    )
 
 
 @dataclass(frozen=True)
@@ -257,59 +179,71 @@ class Rig:
         g [m/s^2]; 9.806 as the paper sets for Eq 39 (NOTES item 5).
     """
 
-    name: str
-    sprung_mass: float
-    unsprung_mass: float
-    charge_pressure: float
-    gas_volume: float
-    polytropic_exponent: float
-    strut_travel: float
-    stroke_limit: float
-    stop_stiffness: float
-    tire_reference_force: float
-    tire_reference_deflection: float
-    tire_exponent: float
-    stop_damping: float = 0.0
-    top_stop_stiffness: float = 2.4e6
-    top_stop_damping: float = 7.2e6
-    friction: float = 0.0
-    smoothing_velocity: float = 0.01
-    tire_damping: float = 0.0
-    coil_time_constant: float | None = None
-    lift_fraction: float = 0.0
-    atmospheric_pressure: float = 101325.0
-    gravity: float = GRAVITY
-    description: str = ""
+    TOML_SECTION: ClassVar[str] = "rig"
+
+    name: str = spec(kind="text", doc="the rig's name (default: the file's stem)")
+    sprung_mass: float = _value("sprung_mass", "masses.sprung", "mass", "kg", positive=True)
+    unsprung_mass: float = _value("unsprung_mass", "masses.unsprung", "mass", "kg", positive=True)
+    charge_pressure: float = _value("charge_pressure", "gas.charge_pressure", "pressure", "kPa")
+    gas_volume: float = _value("gas_volume", "gas.volume", "volume", "L", positive=True)
+    polytropic_exponent: float = _value(
+        "polytropic_exponent", "gas.polytropic_exponent", "dimensionless", None, positive=True
+    )
+    strut_travel: float = _value("strut_travel", "strut.travel", "length", "mm", positive=True)
+    stroke_limit: float = _value(
+        "stroke_limit", "strut.stroke_limit", "length", "mm", positive=True
+    )
+    stop_stiffness: float = _value(
+        "stop_stiffness", "strut.stop_stiffness", "stiffness", "N/m", positive=True
+    )
+    tire_reference_force: float = _value(
+        "tire_reference_force", "tire.reference_force", "force", "kN", positive=True
+    )
+    tire_reference_deflection: float = _value(
+        "tire_reference_deflection", "tire.reference_deflection", "length", "mm", positive=True
+    )
+    tire_exponent: float = _value(
+        "tire_exponent", "tire.exponent", "dimensionless", None, positive=True
+    )
+    stop_damping: float = _value(
+        "stop_damping", "strut.stop_damping", "contact_damping", "N*s/m^2", 0.0
+    )
+    top_stop_stiffness: float = _value(
+        "top_stop_stiffness", "strut.top_stop_stiffness", "stiffness", "N/m", 2.4e6, positive=True
+    )
+    top_stop_damping: float = _value(
+        "top_stop_damping", "strut.top_stop_damping", "contact_damping", "N*s/m^2", 7.2e6
+    )
+    friction: float = _value("friction", "strut.friction", "force", "N", 0.0)
+    smoothing_velocity: float = _value(
+        "smoothing_velocity", "strut.smoothing_velocity", "velocity", "m/s", 0.01
+    )
+    tire_damping: float = _value("tire_damping", "tire.damping", "damping", "N*s/m", 0.0)
+    coil_time_constant: float | None = _value(
+        "coil_time_constant", "coil.time_constant", "time", "ms", None
+    )
+    lift_fraction: float = _value(
+        "lift_fraction",
+        "masses.lift_fraction",
+        "dimensionless",
+        None,
+        0.0,
+        below=1.0,
+        expected="0 <= L < 1",
+    )
+    atmospheric_pressure: float = _value(
+        "atmospheric_pressure",
+        "gas.atmospheric_pressure",
+        "pressure",
+        "kPa",
+        101325.0,
+        positive=True,
+    )
+    gravity: float = _value("gravity", "gravity", "acceleration", "m/s^2", GRAVITY, positive=True)
+    description: str = spec("", kind="text", doc="what the rig is, in words")
 
     def __post_init__(self):
-        for f in fields(self):
-            if f.name in ("name", "description"):
-                continue
-            v = getattr(self, f.name)
-            if v is None and f.name == "coil_time_constant":
-                continue
-            if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)):
-                raise DesignError(field_path(f.name), v, "a finite number (SI)")
-        for name in _POSITIVE:
-            if getattr(self, name) <= 0:
-                raise DesignError(field_path(name), rig_value_text(self, name), "a positive value")
-        for name in _NON_NEGATIVE:
-            if getattr(self, name) is not None and getattr(self, name) < 0:
-                raise DesignError(field_path(name), rig_value_text(self, name), "a value >= 0")
-        if not 0.0 <= self.lift_fraction < 1.0:
-            raise DesignError(field_path("lift_fraction"), self.lift_fraction, "0 <= L < 1")
-        for name, (lo, hi, why, warn_lo, warn_hi, usual) in _BOUNDS.items():
-            v = getattr(self, name)
-            if v is None:
-                continue  # coil_time_constant: the coil's own L/R
-            if v < lo or v > hi:
-                raise DesignError(field_path(name), rig_value_text(self, name), why)
-            if v < warn_lo or v > warn_hi:
-                warnings.warn(
-                    f"{field_path(name)} = {rig_value_text(self, name)} is unusual (usual: {usual})",
-                    ModelRangeWarning,
-                    stacklevel=4,
-                )
+        schema.validate(self)
         if self.friction >= self.sprung_load:
             raise DesignError(
                 field_path("friction"),
@@ -342,16 +276,23 @@ class Rig:
         """Static load on the strut, m_s g (1 - L) [N]."""
         return self.sprung_mass * self.gravity * (1.0 - self.lift_fraction)
 
-    def updated(self, **changes) -> Rig:
-        """A copy with fields replaced (validated again)."""
-        unknown = set(changes) - {f.name for f in fields(self)}
-        if unknown:
-            raise InputError(
-                sorted(unknown)[0],
-                changes[sorted(unknown)[0]],
-                f"a rig field, one of {[f.name for f in fields(self)]}",
-            )
-        return replace(self, **changes)
+    def updated(self, changes=None, /, **kw) -> Rig:
+        """A copy with fields replaced (:func:`mrshock.schema.updated`: validated again, text
+        with units accepted, None only for ``coil_time_constant``)."""
+        return schema.updated(self, changes, **kw)
+
+
+def field_path(attr: str) -> str:
+    """The rig file's path of a :class:`Rig` attribute (``"gas_volume"`` -> ``"rig.gas.volume"``)."""
+    f = schema.field_named(Rig, attr)
+    return f.path if f is not None else f"rig.{attr}"
+
+
+def rig_value_text(rig, attr) -> str:
+    """A rig value as text with its SI unit (``"0.00045 m^3"``)."""
+    f = schema.field_named(Rig, attr)
+    unit = SI_UNITS[f.spec.dimension] if f is not None else ""
+    return f"{getattr(rig, attr):g} {unit}".strip()
 
 
 def gas_pressure(design, rig: Rig, stroke):
@@ -553,8 +494,6 @@ def rig_from_dict(data, origin: str = "rig") -> Rig:
     file's own field (``rig.gas.volume``) and the text it holds."""
     if not isinstance(data, dict):
         raise DesignError("rig", data, "a TOML table")
-    values: dict = {}
-    rig_sections = {s for s, _ in _FIELDS if s}
     design_like = sorted(k for k in data if k in DESIGN_SECTIONS)
     if design_like and not set(RIG_ONLY_SECTIONS) & set(data):
         raise DesignError(
@@ -563,62 +502,20 @@ def rig_from_dict(data, origin: str = "rig") -> Rig:
             f"a rig file (sections {list(RIG_ONLY_SECTIONS)}): this is a design file (sections "
             f"{design_like}); pass it as the design, and a rig with --rig",
         )
-    known_top = {"name", "description", "source"} | rig_sections
-    for key in data:
-        if key not in known_top and ("", key) not in _FIELDS:
-            raise DesignError(
-                f"rig.{key}", data[key], f"one of the known fields {sorted(known_top)}"
-            )
-    for section in rig_sections:
-        table = data.get(section, {})
-        if not isinstance(table, dict):
-            raise DesignError(f"rig.{section}", table, "a table (section)")
-        known = {k for s, k in _FIELDS if s == section} | {"source", "note"}
-        for key in table:
-            if key not in known:
-                raise DesignError(
-                    f"rig.{section}.{key}", table[key], f"one of the known fields {sorted(known)}"
-                )
-    texts = {}
-    for (section, key), (dim, attr, required) in _FIELDS.items():
-        table = data.get(section, {}) if section else data
-        path = f"rig.{section}.{key}" if section else f"rig.{key}"
-        if key not in table:
-            if required:
-                raise DesignError(path, "nothing", "this required field")
-            continue
-        values[attr] = parse_quantity(table[key], dim, path)
-        texts[path] = table[key]
-    name = data.get("name", origin)
-    try:
-        return Rig(name=str(name), description=str(data.get("description", "")), **values)
-    except DesignError as exc:
-        if exc.field in texts:  # echo what the file says, not its SI value
-            raise DesignError(exc.field, texts[exc.field], exc.expected) from None
-        raise
+    return schema.read(Rig, data, values={"name": origin})
 
 
-def save_rig(rig, path):
-    """Write a :class:`mrshock.droptest.Rig` as a TOML rig file (SI units written with each value)
-    that :func:`mrshock.droptest.load_rig` reads back."""
-    from pathlib import Path
+def rig_to_dict(rig: Rig) -> dict:
+    """The TOML table of a rig (inverse of :func:`rig_from_dict`), every value with its unit."""
+    return schema.write(rig, defaults=True)
 
-    import tomli_w
 
-    from ..units import SI_UNITS
-
-    data: dict = {"name": rig.name}
-    if rig.description:
-        data["description"] = rig.description
-    for (section, key), (dim, attr, _) in _FIELDS.items():
-        if getattr(rig, attr) is None:
-            continue
-        value = float(getattr(rig, attr))
-        text = value if dim == "dimensionless" else f"{value!r} {SI_UNITS[dim]}"
-        (data.setdefault(section, {}) if section else data)[key] = text
-    path = Path(path)
-    path.write_text(tomli_w.dumps(data), encoding="utf-8")
-    return path
+def save_rig(rig, path, based_on=None):
+    """Write a :class:`mrshock.droptest.Rig` as a TOML rig file (units with each value) that
+    :func:`mrshock.droptest.load_rig` reads back. ``based_on``: the user's rig file (path or
+    text) this rig came from, whose comments and layout the file keeps
+    (:func:`mrshock.schema.write_toml`)."""
+    return schema.write_toml(rig_to_dict(rig), path, based_on)
 
 
 def load_rig(spec: str | Path = "kang2021") -> Rig:
