@@ -40,6 +40,16 @@ RIG_SECTIONS = ("masses", "gas", "strut", "tire")
 LOSS_KINDS = ("numbers", "handbook")
 
 
+#: Schema of the stroke speeds the handbook estimate is evaluated at.
+_STROKE_SPEED = {
+    "dimension": "velocity",
+    "unit": "m/s",
+    "above": 0,
+    "expected": "a positive stroke speed in m/s",
+    "doc": "stroke speed of the handbook estimate",
+}
+
+
 @dataclass(frozen=True)
 class LossCoefficients:
     """Total (minor) loss coefficients of the flow paths and the orifice f*Re (Table 1).
@@ -75,22 +85,8 @@ class LossCoefficients:
         None, kind="number", bound=True, doc="f*Re (Eq 10, 12)"
     )
     kind: str = spec("numbers", kind="text", choices=LOSS_KINDS, doc="numbers or handbook")
-    compression_velocity: float = spec(
-        CFD_COMPRESSION_VELOCITY,
-        dimension="velocity",
-        unit="m/s",
-        above=0,
-        expected="a positive stroke speed in m/s",
-        doc="stroke speed of the handbook estimate in compression",
-    )
-    rebound_velocity: float = spec(
-        -CFD_REBOUND_VELOCITY,
-        dimension="velocity",
-        unit="m/s",
-        above=0,
-        expected="a positive stroke speed in m/s",
-        doc="stroke speed of the handbook estimate in rebound",
-    )
+    compression_velocity: float = spec(CFD_COMPRESSION_VELOCITY, **_STROKE_SPEED)
+    rebound_velocity: float = spec(-CFD_REBOUND_VELOCITY, **_STROKE_SPEED)
 
     def __post_init__(self):
         schema.validate(self)
@@ -493,7 +489,7 @@ def save_design(design: Design, path: str | Path, based_on: str | Path | None = 
     if isinstance(based_on, str) and based_on in BUILTIN:
         based_on = _builtin_text(based_on)
     elif based_on is not None:
-        based_on = Path(based_on)
+        based_on = Path(based_on).read_text(encoding="utf-8")
     return schema.write_toml(design_to_dict(design), path, based_on)
 
 

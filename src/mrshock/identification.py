@@ -163,11 +163,12 @@ class Identification(_Fit):
         """RMS of the residuals [Pa]."""
         return float(np.sqrt(np.mean(self.residuals**2)))
 
-    def save(self, path):
-        """Write the fitted design with :func:`mrshock.save_design`; returns the path."""
+    def save(self, path, based_on=None):
+        """Write the fitted design with :func:`mrshock.save_design` (``based_on``: the user's
+        design file, whose comments are kept); returns the path."""
         from .design import save_design
 
-        return save_design(self.design, path)
+        return save_design(self.design, path, based_on)
 
     def summary(self) -> dict:
         """JSON-friendly result, units in the keys."""
@@ -695,11 +696,12 @@ class RigIdentification(_Fit):
     correlation: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     effective_samples: float = 0.0
 
-    def save(self, path):
-        """Write the fitted rig as a rig TOML file (:func:`mrshock.droptest.save_rig`)."""
+    def save(self, path, based_on=None):
+        """Write the fitted rig as a rig TOML file (:func:`mrshock.droptest.save_rig`;
+        ``based_on``: the user's rig file, whose comments are kept)."""
         from .droptest.rig import save_rig
 
-        return save_rig(self.rig, path)
+        return save_rig(self.rig, path, based_on)
 
 
 def identify_rig(

@@ -92,5 +92,8 @@ def stamp_toml(path: str | Path, record: Mapping) -> Path:
     which every TOML reader skips; returns the path."""
     p = Path(path)
     head = "".join(f"# {line}\n" for line in provenance_lines(record))
-    p.write_text(head + "\n" + p.read_text(encoding="utf-8"), encoding="utf-8")
+    text = p.read_text(encoding="utf-8")
+    if text.startswith("# made by mrshock "):  # rewritten over an earlier output: its record goes
+        text = text.partition("\n\n")[2]
+    p.write_text(head + "\n" + text, encoding="utf-8")
     return p

@@ -273,7 +273,7 @@ def read(cls, table, section: str | None = None, *, values: Mapping | None = Non
                 raise DesignError(path, "nothing", "this required field")
             continue
         out[f.name] = _convert(f.spec, raw, path)
-        if isinstance(raw, str):
+        if isinstance(raw, str):  # a number is quoted by the record itself, in its unit
             texts[path] = raw
         elif isinstance(raw, list):
             texts.update({f"{path}[{j}]": r for j, r in enumerate(raw) if isinstance(r, str)})
@@ -307,7 +307,8 @@ def _format(s: Spec, value):
             text = f"{float(value)!r} {SI_UNITS[s.dimension]}"
         return text
     if s.kind == "temperature":
-        return format_temperature(value)
+        text = format_temperature(value)
+        return text if parse_temperature(text, text) == value else f"{float(value)!r} K"
     if s.kind == "custom":
         return s.write(value)
     return value
@@ -557,17 +558,21 @@ def same_value(old, new) -> bool:
 
 
 def _merge_into(doc, data: Mapping) -> None:
-    import tomlkit
-
-    for key in [k for k in doc if k not in data]:
-        del doc[key]
+    """Write ``data`` into the tomlkit table ``doc`` in place. A note (``source``, ``note``) the
+    data lacks stays while no other value of its table changes (it describes them)."""
+    changed = False
     for key, value in data.items():
         if key not in doc:
             doc[key] = value
+            changed = True
         elif isinstance(value, Mapping) and isinstance(doc[key], Mapping):
             _merge_into(doc[key], value)
         elif not same_value(doc[key].unwrap() if hasattr(doc[key], "unwrap") else doc[key], value):
-            doc[key] = tomlkit.item(value) if not isinstance(value, Mapping) else value
+            doc[key] = value
+            changed = True
+    for key in [k for k in doc if k not in data]:
+        if changed or key not in NOTE_KEYS or isinstance(doc[key], Mapping):
+            del doc[key]
 
 
 def rewrite_toml(data: Mapping, based_on: str) -> str:
@@ -581,17 +586,15 @@ def rewrite_toml(data: Mapping, based_on: str) -> str:
     return tomlkit.dumps(doc)
 
 
-def write_toml(data: Mapping, path: str | Path, based_on: str | Path | None = None) -> Path:
-    """Write a TOML table to ``path``; with ``based_on`` (the text or path of the user's file the
-    data came from) through :func:`rewrite_toml`, so the user's comments survive."""
+def write_toml(data: Mapping, path: str | Path, based_on: str | None = None) -> Path:
+    """Write a TOML table to ``path``; with ``based_on`` (the text of the user's file the data
+    came from) through :func:`rewrite_toml`, so the user's comments survive."""
     path = Path(path)
     if based_on is None:
         import tomli_w
 
         text = tomli_w.dumps(dict(data))
     else:
-        if isinstance(based_on, Path):
-            based_on = based_on.read_text(encoding="utf-8")
         text = rewrite_toml(data, based_on)
     path.write_text(text, encoding="utf-8")
     return path

@@ -448,7 +448,7 @@ def fit(
             from ..identification import apply_parameters
             from ..provenance import stamp_toml
 
-            fitted = save_design(apply_parameters(d, result.groups[0].values), out)
+            fitted = save_design(apply_parameters(d, result.groups[0].values), out, based_on=design)
             written.insert(0, stamp_toml(fitted, provenance))
         else:
             typer.echo(
@@ -510,7 +510,7 @@ def fit(
     if result is not None:
         from ..provenance import stamp_toml
 
-        stamp_toml(result.save(out), provenance)
+        stamp_toml(result.save(out, based_on=design), provenance)
         result.plot_residuals(out.with_suffix(".residuals.png"))
         _write_summary(out.with_suffix(".json"), result.summary(), provenance)
         for p in result.params:
@@ -532,7 +532,7 @@ def fit(
     if rig_result is not None:
         from ..provenance import stamp_toml
 
-        stamp_toml(rig_result.save(rig_out), provenance)
+        stamp_toml(rig_result.save(rig_out, based_on=rig), provenance)
         for p in rig_result.params:
             lo, hi = rig_result.ci[p]
             typer.echo(

@@ -81,7 +81,9 @@ def field(
     d = resolve(design)
     currents = parse_values(current, "--current", "A")
     if method == "circuit":
-        _circuit_report(d, currents, write_design, json_out, command_provenance({"design": design}))
+        _circuit_report(
+            d, currents, write_design, json_out, command_provenance({"design": design}), design
+        )
         return
     settings = parse_settings(d.settings.get("magnetics"))
     if mesh_scale is not None:
@@ -130,7 +132,10 @@ def field(
         from ..design import save_design
         from ..provenance import stamp_toml
 
-        stamp_toml(save_design(fitted, write_design), command_provenance({"design": design}))
+        stamp_toml(
+            save_design(fitted, write_design, based_on=design),
+            command_provenance({"design": design}),
+        )
         console.print(f"design with the fitted field curve written: {write_design}")
     if plot is not None:
         plot_flux_density(res, index=int(np.argmax(res.currents)), path=plot)
@@ -167,7 +172,7 @@ def _circuit_mean_field(design, currents):
         return None
 
 
-def _circuit_report(d, currents, write_design, json_out, provenance):
+def _circuit_report(d, currents, write_design, json_out, provenance, source):
     import json
 
     import numpy as np
@@ -214,7 +219,7 @@ def _circuit_report(d, currents, write_design, json_out, provenance):
         from ..provenance import stamp_toml
 
         circuit_design = d.updated({"field": GeometricField("circuit", (0.0, top))})
-        stamp_toml(save_design(circuit_design, write_design), provenance)
+        stamp_toml(save_design(circuit_design, write_design, based_on=source), provenance)
         console.print(f'design with [field] kind = "circuit" (0-{top:g} A) written: {write_design}')
     if json_out is not None:
         record = {**res.to_record(), "provenance": provenance}

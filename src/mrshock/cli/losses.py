@@ -154,7 +154,8 @@ def losses(
     (out / "losses.json").write_text(json.dumps(summary, indent=2))
     typer.echo(f"results: {out / 'losses.json'}")
     if write_design is not None:
-        path = stamp_toml(save_design(updated_design(d, *results), write_design), record)
+        written = save_design(updated_design(d, *results), write_design, based_on=design)
+        path = stamp_toml(written, record)
         typer.echo(f"design written: {path}")
 
 

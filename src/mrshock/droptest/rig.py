@@ -512,9 +512,13 @@ def rig_to_dict(rig: Rig) -> dict:
 
 def save_rig(rig, path, based_on=None):
     """Write a :class:`mrshock.droptest.Rig` as a TOML rig file (units with each value) that
-    :func:`mrshock.droptest.load_rig` reads back. ``based_on``: the user's rig file (path or
-    text) this rig came from, whose comments and layout the file keeps
-    (:func:`mrshock.schema.write_toml`)."""
+    :func:`mrshock.droptest.load_rig` reads back. ``based_on``: the rig file this rig came from
+    (a path or a built-in rig's name), whose comments and layout the file keeps and whose
+    unchanged values stay as written (:func:`mrshock.schema.write_toml`)."""
+    if isinstance(based_on, str) and based_on in BUILTIN_RIGS:
+        based_on = _builtin_rig_text(based_on)
+    elif based_on is not None:
+        based_on = Path(based_on).read_text(encoding="utf-8")
     return schema.write_toml(rig_to_dict(rig), path, based_on)
 
 
@@ -537,9 +541,12 @@ def load_rig(spec: str | Path = "kang2021") -> Rig:
 def _builtin_rig(name: str) -> Rig:
     """A built-in rig, parsed (through pint) once per process: rigs are frozen, so sharing one is
     safe, and a drop by rig name no longer pays the file's unit parsing every call."""
+    return _rig_from_text(_builtin_rig_text(name), name, name)
+
+
+def _builtin_rig_text(name: str) -> str:
     with as_file(files("mrshock.droptest").joinpath("rigs", f"{name}.toml")) as path:
-        text = path.read_text(encoding="utf-8")
-    return _rig_from_text(text, name, name)
+        return path.read_text(encoding="utf-8")
 
 
 def _read_rig_file(spec) -> tuple[str, str]:

@@ -251,8 +251,9 @@ def write_outputs(result, out, provenance_record=None) -> dict:
             if ch is result.best:
                 names.append(("best.toml", "best_rig.toml"))
             for dname, rname in names:
-                stamp_toml(save_design(ch.design, tmp / dname), record)
-                stamp_toml(save_rig(ch.rig, tmp / rname), record)
+                req = result.requirements  # the base files' comments are kept
+                stamp_toml(save_design(ch.design, tmp / dname, req.base_design), record)
+                stamp_toml(save_rig(ch.rig, tmp / rname, req.base_rig), record)
         if result.verification:
             rows = [
                 {
