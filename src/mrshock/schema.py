@@ -65,7 +65,6 @@ class Spec:
     items: int | None = None
     read: Callable | None = None
     write: Callable | None = None
-    in_file: bool = True
 
 
 def spec(default=MISSING, *, default_factory=MISSING, **metadata) -> dataclasses.Field:
@@ -101,8 +100,9 @@ def spec(default=MISSING, *, default_factory=MISSING, **metadata) -> dataclasses
         ``None`` is allowed (and means "not given"); default: whether ``default`` is None.
     items : int
         A list: 0 for one or more items, n for exactly n; each item read and checked alike.
-    in_file : bool
-        False for a field the reader's caller fills in (not a key of this table).
+
+    A field without this metadata (a nested record such as ``Geometry.coil``, read from its own
+    table) is left to the caller of :func:`read` (``values=``) and to :func:`updated`.
     """
     if "optional" not in metadata:
         metadata["optional"] = default is None
@@ -261,7 +261,7 @@ def read(cls, table, section: str | None = None, *, values: Mapping | None = Non
         unit or type, or a value the record refuses; a value is quoted as the file writes it.
     """
     section = getattr(cls, "TOML_SECTION", "") if section is None else section
-    known = [f for f in fields_of(cls) if f.spec.in_file]
+    known = fields_of(cls)
     check_keys(table, section, [f.key for f in known], notes)
     out = dict(values or {})
     texts = {}
@@ -321,8 +321,6 @@ def write(obj, *, defaults: bool = False) -> dict:
     field that is not None."""
     out: dict = {}
     for f in fields_of(type(obj)):
-        if not f.spec.in_file:
-            continue
         value = getattr(obj, f.name)
         if value is None or (not defaults and not f.required and _equal(value, f.default)):
             continue
