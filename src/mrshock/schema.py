@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import numbers
 import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import MISSING, dataclass
@@ -123,6 +124,8 @@ class _Field:
     row: bool
     required: bool
     default: object
+    item: Spec | None  # the spec of one item of a list
+    limited: bool  # any of above, at_least, below, at_most
 
 
 def _join(section: str, key: str) -> str:
@@ -156,7 +159,9 @@ def fields_of(cls) -> tuple[_Field, ...]:
         if f.default_factory is not MISSING:
             default = f.default_factory()
         required = f.default is MISSING and f.default_factory is MISSING
-        out.append(_Field(f.name, key, path, s, bound, row, required, default))
+        item = dataclasses.replace(s, items=None) if s.items is not None else None
+        limited = any(x is not None for x in (s.above, s.at_least, s.below, s.at_most))
+        out.append(_Field(f.name, key, path, s, bound, row, required, default, item, limited))
     return tuple(out)
 
 
@@ -364,6 +369,13 @@ def _limits_text(s: Spec) -> str:
     return f"{what} {' and '.join(parts)}"
 
 
+def _real(value) -> bool:
+    """A real number, not a bool (numpy scalars included)."""
+    if isinstance(value, bool):
+        return False
+    return isinstance(value, (int, float)) or isinstance(value, numbers.Real)
+
+
 def _check(f: _Field, s: Spec, value, path: str) -> None:
     if value is None:
         if not s.optional:
@@ -374,43 +386,41 @@ def _check(f: _Field, s: Spec, value, path: str) -> None:
             raise DesignError(path, value, f"{'two' if s.items == 2 else 'a list of'} values")
         if not value:
             raise DesignError(path, [], "at least one value")
-        one = dataclasses.replace(s, items=None)
         for j, v in enumerate(value):
-            _check(f, one, v, f"{path}[{j}]")
+            _check(f, f.item, v, f"{path}[{j}]")
         return
-    if s.kind in ("text", "bool", "custom"):
-        if s.kind == "bool" and not isinstance(value, bool):
+    kind = s.kind
+    if kind in ("text", "bool", "custom"):
+        if kind == "bool" and not isinstance(value, bool):
             raise DesignError(path, value, "true or false")
-        if s.kind == "text" and not isinstance(value, str):
+        if kind == "text" and not isinstance(value, str):
             raise DesignError(path, value, "a text string")
         if s.choices and value not in s.choices:
             raise DesignError(path, value, f"one of {list(s.choices)}")
         return
     b = f.bound
-    row = b is not None and f.row
-    if s.kind == "integer":
-        if isinstance(value, bool) or not isinstance(value, int):
+    if kind == "integer":
+        if isinstance(value, bool) or not isinstance(value, (int, numbers.Integral)):
             raise DesignError(path, value, "a whole number")
-    elif isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        if row:
+    elif not (_real(value) and math.isfinite(value)):
+        if f.row:
             check_hard(b.field + path.removeprefix(f.path), value)
-        unit = SI_UNITS.get(s.dimension) if s.kind == "quantity" else "K"
+        unit = SI_UNITS.get(s.dimension) if kind == "quantity" else "K"
         raise DesignError(path, value, f"a finite number{f' in {unit}' if unit else ''} (SI)")
     if s.choices and value not in s.choices:
         raise DesignError(path, value, f"one of {list(s.choices)}")
-    ok = (
+    if f.limited and not (
         (s.above is None or value > s.above)
         and (s.at_least is None or value >= s.at_least)
         and (s.below is None or value < s.below)
         and (s.at_most is None or value <= s.at_most)
-    )
-    if not ok:
+    ):
         raise DesignError(path, _shown(s, value), _limits_text(s))
     if b is None:
         return
-    if row:
-        check_hard(b.field + path.removeprefix(f.path), value)
-    elif not b.hard[0] <= value <= b.hard[1]:
+    if not b.hard[0] <= value <= b.hard[1]:
+        if f.row:  # the row's own message (mrshock.bounds)
+            check_hard(b.field + path.removeprefix(f.path), value)
         raise DesignError(path, b.text(value), b.reason)
     if s.warn and not b.plausible[0] <= value <= b.plausible[1]:
         warnings.warn(
