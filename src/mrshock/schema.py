@@ -19,6 +19,17 @@ from ``__post_init__``. Then
 
 Curves and B-H tables keep their own readers and writers, plugged in through ``spec(read=...,
 write=...)``. This module sits in the base layer: it imports units, errors and bounds only.
+
+>>> from mrshock.cfd.settings import CfdSettings
+>>> s = read(CfdSettings, {"upstream_length": "4 cm", "turbulence": "laminar"})
+>>> s.upstream_length, write(s)
+(0.04, {'upstream_length': '40 mm', 'turbulence': 'laminar'})
+>>> s.updated({"upstream_length": "25 mm"}).upstream_length
+0.025
+>>> s.updated(iterations=None)
+Traceback (most recent call last):
+  ...
+mrshock.errors.DesignError: cfd.iterations: got None, expected a value (this field is not optional)
 """
 
 from __future__ import annotations
