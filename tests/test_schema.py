@@ -290,6 +290,7 @@ def test_updated_takes_mappings_keywords_and_units_alike():
     assert s.updated({"upstream_length": "40 mm"}).upstream_length == pytest.approx(0.04)
     m = MagneticsSettings()
     assert m.updated(mesh_scale=2.0) == m.updated({"mesh_scale": 2.0})
+    assert KANG.updated({"fluid.temperature": "60 degC"}) == KANG.at_temperature(333.15)
     d = KANG.updated({"geometry.coil.wire_diameter": "0.3 mm"})
     assert d.geometry.coil.wire_diameter == pytest.approx(3e-4)
     with pytest.raises(DesignError, match="given twice"):
@@ -308,6 +309,9 @@ def test_updated_takes_mappings_keywords_and_units_alike():
         (RIG, "friction", "rig.strut.friction"),
         (KANG, "geometry.orifice_gap", "geometry.orifice_gap"),
         (KANG, "geometry.coil.turns", "coil.turns"),
+        (KANG, "fluid.temperature", "fluid.temperature"),
+        (KANG, "fluid.yield_stress_curve", "fluid.yield_stress"),
+        (KANG, "field", "field"),
     ],
 )
 def test_none_is_an_error_for_a_required_field(obj, path, field):

@@ -26,7 +26,7 @@ from .fluid import MRFluid
 from .geometry import LENGTH_FIELDS, Coil, Geometry
 from .paper import CFD_COMPRESSION_VELOCITY, CFD_REBOUND_VELOCITY
 from .schema import spec
-from .units import format_quantity, registry
+from .units import format_quantity, parse_temperature, registry
 
 #: Optional sections that solvers own (parsed and validated by them, carried here as plain data).
 SOLVER_SECTIONS = ("magnetics", "cfd")
@@ -161,12 +161,16 @@ class Design:
         turns handbook losses into numbers.
         """
         changes = schema.merge_changes(changes, kw)
-        temperature = changes.pop("fluid.temperature", None)
+        temperature = changes.pop("fluid.temperature", dataclasses.MISSING)
+        if temperature is None:
+            raise DesignError("fluid.temperature", None, "a temperature in K (not optional)")
         numbers = {f"losses.{k}" for k in _LOSS_KEYS}
         if self.losses.kind == "handbook" and numbers & set(changes):
             changes.setdefault("losses.kind", "numbers")
         result = schema.updated(self, changes) if changes else self
-        if temperature is not None:
+        if isinstance(temperature, str):  # "60 degC", as a design file writes it
+            temperature = parse_temperature(temperature, "fluid.temperature")
+        if temperature is not dataclasses.MISSING:
             result = result.at_temperature(temperature, "fluid.temperature")
         return result
 
