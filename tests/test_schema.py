@@ -421,3 +421,31 @@ def test_cli_writes_the_design_over_the_users_comments(tmp_path):
     }
     assert changed <= {"orifice_compression", "orifice_rebound", "bypass_rebound", "entry_length"}
     assert "orifice_compression" in changed
+
+
+def test_field_circuit_write_design_keeps_the_users_comments(tmp_path):
+    """`mrshock field --method circuit --write-design` over a user's file: only [field] changes
+    (to the circuit over the currents asked for); comments and the rest stay as written."""
+    from mrshock.cli import main
+
+    user = template()
+    path = tmp_path / "mine.toml"
+    path.write_text(user, encoding="utf-8")
+    out = tmp_path / "circuit.toml"
+    code = main(
+        [
+            *("field", str(path), "--method", "circuit", "--current", "0,1,2"),
+            *("--write-design", str(out)),
+        ]
+    )
+    assert code in (0, None)
+    body = out.read_text(encoding="utf-8").partition("\n\n")[2]
+    removed = [
+        line for line in difflib.ndiff(user.splitlines(), body.splitlines()) if line[0] == "-"
+    ]
+    assert all(line.split("=")[0][2:].strip() in _FIELD_KEYS for line in removed), removed
+    assert removed and 'kind = "circuit"' in body and "# Eq 36: mean pole field H(I)" in body
+    assert mrshock.load_design(out).field.x_range == (0.0, 2.0)
+
+
+_FIELD_KEYS = {"kind", "current_unit", "field_unit", "coefficients", "current_range", "source"}

@@ -213,12 +213,15 @@ def read_range(table, path: str, x_name: str, x_dim: str) -> tuple[float, float]
     return out[0], out[1]
 
 
-def read_curve(table, path: str, x_name: str, x_dim: str, y_name: str, y_dim: str) -> Curve:
+def read_curve(
+    table, path: str, x_name: str, x_dim: str, y_name: str, y_dim: str, zero_at_origin=True
+) -> Curve:
     """A property curve from its TOML table at ``path`` (``fluid.yield_stress``): ``kind =
     "polynomial"`` (``coefficients`` in ascending powers of x in ``{x_name}_unit``, giving y in
     ``{y_name}_unit``, and ``{x_name}_range``) or ``"table"`` (lists ``x_name`` and ``y_name``).
     Checked against the hard bounds (:func:`mrshock.bounds.check_curve`) and for shape
-    (:func:`validate_curve`). Raises DesignError naming ``path.key``."""
+    (:func:`validate_curve`, ``zero_at_origin`` passed on). Raises DesignError naming
+    ``path.key``."""
     from .bounds import check_curve
     from .schema import check_keys
     from .units import parse_quantity
@@ -263,7 +266,7 @@ def read_curve(table, path: str, x_name: str, x_dim: str, y_name: str, y_dim: st
             y_scale,
         )
     check_curve(curve, path, x_name, y_name)
-    validate_curve(curve, path, zero_at_origin=True)
+    validate_curve(curve, path, zero_at_origin=zero_at_origin)
     return curve
 
 
