@@ -9,7 +9,6 @@ a fit is never extrapolated silently (NOTES item 11).
 from __future__ import annotations
 
 import functools
-from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -223,12 +222,10 @@ def read_curve(
     (:func:`validate_curve`, ``zero_at_origin`` passed on). Raises DesignError naming
     ``path.key``."""
     from .bounds import check_curve
-    from .schema import check_keys
+    from .schema import check_keys, require_table
     from .units import parse_quantity
 
-    if not isinstance(table, Mapping):
-        raise DesignError(path, table, "a table (section) of key = value lines")
-    kind = table.get("kind")
+    kind = require_table(table, path).get("kind")
     shape = {"polynomial": ["coefficients", f"{x_name}_range"], "table": [x_name, y_name]}
     if kind not in shape:
         raise DesignError(f"{path}.kind", kind, '"polynomial" or "table"')

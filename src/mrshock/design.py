@@ -312,9 +312,7 @@ def _text(data: Mapping, key: str, default: str) -> str:
 
 def _read_field(table) -> Curve | GeometricField:
     """The [field] section: a curve (polynomial, table) or the geometry's own (circuit, fem)."""
-    if not isinstance(table, Mapping):
-        raise DesignError("field", table, "a table (section) of key = value lines")
-    kind = table.get("kind")
+    kind = schema.require_table(table, "field").get("kind")
     if kind in GEOMETRIC_KINDS:
         schema.check_keys(table, "field", ["kind", "current_range"])
         source = _text(table, "source", "")
@@ -335,9 +333,7 @@ def _write_field(curve: Curve | GeometricField) -> dict:
 def _read_losses(table) -> LossCoefficients:
     """The [losses] section: the three sums of k as numbers, or ``kind = "handbook"`` without
     them (computed from the geometry)."""
-    if not isinstance(table, Mapping):
-        raise DesignError("losses", table, "a table (section) of key = value lines")
-    kind = table.get("kind", "numbers")
+    kind = schema.require_table(table, "losses").get("kind", "numbers")
     if kind == "handbook":
         given = [k for k in _LOSS_KEYS if k in table]
         if given:

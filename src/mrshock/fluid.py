@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -194,9 +193,7 @@ class FluidTemperature:
 def read_fluid_temperature(table, path: str = FluidTemperature.TOML_SECTION) -> FluidTemperature:
     """``[fluid.temperature_dependence]`` of a design file: ``kind = "andrade"`` (the only
     model) and the fields of :class:`FluidTemperature` (:func:`mrshock.schema.read`)."""
-    if not isinstance(table, Mapping):
-        raise DesignError(path, table, "a table (section) of key = value lines")
-    kind = table.get("kind", "andrade")
+    kind = schema.require_table(table, path).get("kind", "andrade")
     if kind != "andrade":
         raise DesignError(f"{path}.kind", kind, '"andrade" (mu = mu_0 exp(B (1/T - 1/T_0)))')
     return schema.read(FluidTemperature, {k: v for k, v in table.items() if k != "kind"}, path)

@@ -235,11 +235,17 @@ def _lookup(table: Mapping, key: str):
     return node
 
 
+def require_table(table, section: str) -> Mapping:
+    """``table`` if it is a TOML table, else DesignError naming ``section``."""
+    if not isinstance(table, Mapping):
+        raise DesignError(section or "file", table, "a table (section) of key = value lines")
+    return table
+
+
 def check_keys(table, section: str, known, notes=NOTE_KEYS) -> None:
     """DesignError for a ``table`` that is no table or holds a key outside ``known`` (dotted keys
     name sub-tables, checked alike); the message lists the known keys of that level."""
-    if not isinstance(table, Mapping):
-        raise DesignError(section or "file", table, "a table (section) of key = value lines")
+    require_table(table, section)
     levels: dict[str, set] = {}
     for key in known:
         head, _, tail = key.partition(".")
@@ -626,6 +632,7 @@ __all__ = [
     "field_named",
     "fields_of",
     "read",
+    "require_table",
     "rewrite_toml",
     "same_value",
     "spec",
