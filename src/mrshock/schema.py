@@ -419,7 +419,7 @@ def _check(f: _Field, s: Spec, value, path: str) -> None:
     if kind == "integer":
         if isinstance(value, bool) or not isinstance(value, (int, numbers.Integral)):
             raise DesignError(path, value, "a whole number")
-    elif not (_real(value) and math.isfinite(value)):
+    elif not ((type(value) is float or _real(value)) and math.isfinite(value)):
         if f.row:
             check_hard(b.field + path.removeprefix(f.path), value)
         unit = SI_UNITS.get(s.dimension) if kind == "quantity" else "K"
