@@ -154,7 +154,8 @@ def losses(
     (out / "losses.json").write_text(json.dumps(summary, indent=2))
     typer.echo(f"results: {out / 'losses.json'}")
     if write_design is not None:
-        path = stamp_toml(save_design(updated_design(d, *results), write_design), record)
+        written = save_design(updated_design(d, *results), write_design, based_on=design)
+        path = stamp_toml(written, record)
         typer.echo(f"design written: {path}")
 
 
@@ -184,7 +185,13 @@ def _run_cfd(design, runs, out, cells, iterations, average):
             runs,
             [out / mode for mode, _ in runs],
             progress,
-            cells_across_gap=cells,
-            iterations=iterations,
-            average_iterations=average,
+            **{
+                k: v
+                for k, v in (
+                    ("cells_across_gap", cells),
+                    ("iterations", iterations),
+                    ("average_iterations", average),
+                )
+                if v is not None  # an option not given keeps the design's [cfd] value
+            },
         )
