@@ -247,7 +247,7 @@ def test_invalid_value_names_path_value_as_written_and_expectation(
 ):
     with pytest.raises(error) as info:
         build()
-    assert info.value.field == field
+    assert info.value.name == field
     assert info.value.value == value
     assert expected in info.value.expected
 
@@ -265,7 +265,7 @@ def test_invalid_value_names_path_value_as_written_and_expectation(
 def test_unknown_keys_are_refused_with_the_known_ones(build, field, known):
     with pytest.raises(DesignError, match="known keys") as info:
         build()
-    assert info.value.field == field
+    assert info.value.name == field
     assert f"'{known}'" in info.value.expected
 
 
@@ -317,7 +317,7 @@ def test_updated_takes_mappings_keywords_and_units_alike():
 def test_none_is_an_error_for_a_required_field(obj, path, field):
     with pytest.raises(DesignError, match="not optional") as info:
         obj.updated({path: None})
-    assert info.value.field == field
+    assert info.value.name == field
 
 
 def test_none_is_allowed_where_the_field_is_optional():

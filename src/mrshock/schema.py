@@ -294,12 +294,28 @@ def read(cls, table, section: str | None = None, *, values: Mapping | None = Non
             if f.required and f.name not in out:
                 raise DesignError(path, "nothing", "this required field")
             continue
-        out[f.name] = _convert(f.spec, raw, path)
+        out[f.name] = _hard_limits(f, _convert(f.spec, raw, path), raw)
         if isinstance(raw, str):  # a number is quoted by the record itself, in its unit
             texts[path] = raw
         elif isinstance(raw, list):
             texts.update({f"{path}[{j}]": r for j, r in enumerate(raw) if isinstance(r, str)})
     return _as_written(lambda: cls(**out), texts)
+
+
+def _hard_limits(f: _Field, value, raw):
+    """``value`` through its bound row's hard limits (:func:`mrshock.bounds.check_hard`), quoting
+    the file's text; within :func:`~mrshock.bounds.every_violation` a violation is recorded and
+    the value clipped, so reading goes on to the next value."""
+    if not f.row or f.spec.kind not in ("quantity", "number", "temperature", "integer"):
+        return value
+    field = f.bound.field
+    if isinstance(value, tuple):
+        texts = raw if isinstance(raw, list) else [None] * len(value)
+        return tuple(
+            check_hard(f"{field}[{j}]", v, t if isinstance(t, str) else None)
+            for j, (v, t) in enumerate(zip(value, texts, strict=True))
+        )
+    return check_hard(field, value, raw if isinstance(raw, str) else None)
 
 
 def _as_written(build, texts: Mapping):
