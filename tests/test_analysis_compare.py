@@ -84,11 +84,12 @@ def test_noiseless_trace_with_true_velocity(kang, exact):
         assert c.errors[w]["total"].rms_error == pytest.approx(0.0, abs=1e-6)
         assert c.errors[w]["total"].n > 0
         assert c.errors[w]["major"].rms_error > 1e3
-    e = c.energies
+    e = c.dissipated_energy
     assert e["whole_event"]["total"] == pytest.approx(e["whole_event"]["measured"], rel=1e-12)
     assert e["first_compression"]["major"] < e["first_compression"]["measured"]
-    assert c.max_error["total"] == pytest.approx((0.0, 0.0), abs=1e-9)
-    assert c.max_error["major"][0] < 0
+    total = c.max_pressure_drop_error["total"]
+    assert (total.error, total.relative) == pytest.approx((0.0, 0.0), abs=1e-9)
+    assert c.max_pressure_drop_error["major"].error < 0
 
 
 def test_first_compression_energy_against_quadrature(kang, exact):
@@ -103,7 +104,7 @@ def test_first_compression_energy_against_quadrature(kang, exact):
         return AREA * float(np.asarray(__import__("mrshock").pressure_drop(kang, v))) * v
 
     ref, _ = quad(power, 0.0, t_peak, limit=200)
-    assert c.energies["first_compression"]["measured"] == pytest.approx(ref, rel=2e-4)
+    assert c.dissipated_energy["first_compression"]["measured"] == pytest.approx(ref, rel=2e-4)
 
 
 def test_impact_energy_of_synthetic_trace(kang):
@@ -149,7 +150,7 @@ def test_paper_table_layout_and_user_window(kang):
     assert md.count("\n") == 4 and "RMS relative error, dP_maj [%]" in md
     t2 = paper_table(cs[:1])
     row = t2.iloc[0]
-    e = cs[0].energies["whole_event"]
+    e = cs[0].dissipated_energy["whole_event"]
     assert row["Relative error, dP_maj [%]"] == pytest.approx(
         100 * abs(e["major"] - e["measured"]) / e["measured"]
     )
@@ -204,5 +205,5 @@ def test_slow_drop_test_is_compared_in_user_windows(kang):
     c = compare(kang, tr, velocity=tr.stroke_velocity, windows=["slow:0.005:"])
     assert c.errors["compression"]["total"].n == 0
     assert c.errors["slow"]["total"].n > 100
-    assert c.errors["slow"]["total"].rms_error < 1e-6 * c.max_measured
+    assert c.errors["slow"]["total"].rms_error < 1e-6 * c.max_pressure_drop
     assert "phases counted from" in c.notes[0]

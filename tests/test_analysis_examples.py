@@ -95,7 +95,7 @@ def test_fit_examples_recovers_the_fluid(kang):
     for p, x in truth.items():
         assert res.ci[p][0] < x < res.ci[p][1], p
         assert res.ci_model[p][0] < x < res.ci_model[p][1], p
-    assert isinstance(res.design, mrshock.Design)
+    assert isinstance(kang.updated(res.design_changes()), mrshock.Design)
     two = identify(kang, traces, params=["mu", "tau0"])
     assert abs(two.values["mu"] / truth["mu"] - 1) > 0.05
     assert any(f[1] == "residual-structure" for f in two.findings)

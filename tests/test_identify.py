@@ -84,9 +84,10 @@ def test_loss_coefficient_and_field_scale_recovery(kang):
     assert res.values["k_oc"] == pytest.approx(3.2, rel=1e-4)
     assert res.values["k_or"] == pytest.approx(2.5, rel=1e-2)
     assert res.values["k_br"] == pytest.approx(12.0, rel=1e-2)
-    res = identify(res.design, on, params=["field_scale"], velocities=[on[0].stroke_velocity])
+    off_fit = kang.updated(res.design_changes())
+    res = identify(off_fit, on, params=["field_scale"], velocities=[on[0].stroke_velocity])
     assert res.values["field_scale"] == pytest.approx(0.9, rel=1e-4)
-    h = res.design.field_strength(1.0)
+    h = off_fit.updated(res.design_changes()).field_strength(1.0)
     assert h == pytest.approx(0.9 * kang.field_strength(1.0), rel=1e-4)
 
 
@@ -108,13 +109,13 @@ def test_robust_loss_resists_outliers(kang, truth_design):
 
 def test_fitted_design_file_and_residual_plot(kang, truth_design, tmp_path):
     res = identify(kang, _traces(truth_design, Noise())[:1])
-    path = res.save(tmp_path / "fitted.toml")
+    path = mrshock.save_design(kang.updated(res.design_changes()), tmp_path / "fitted.toml")
     back = mrshock.load_design(path)
     assert back.fluid.plastic_viscosity == pytest.approx(res.values["mu"], rel=1e-9)
     assert back.fluid.initial_yield_stress == pytest.approx(res.values["tau0"], rel=1e-9)
     png = res.plot_residuals(tmp_path / "res.png")
     assert png.stat().st_size > 10_000
-    s = res.summary()
+    s = res.to_record()
     assert set(s["parameters"]) == {"mu [Pa*s]", "tau0 [Pa]"}
 
 

@@ -35,12 +35,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ._figures import new_figure, save_figure
 from .errors import InputError
+from .results import Result, derived, quantity
 from .valve import pressure_drop
 
 #: Short parameter names -> (design path, unit, default bounds).
@@ -81,16 +82,21 @@ def scale_field_curve(curve, factor: float):
     return dataclasses.replace(curve, y=tuple(y * factor for y in curve.y))
 
 
-def apply_parameters(design, values: dict):
-    """A design with the parameters (short names -> SI values) set; ``field_scale`` multiplies
-    the design's field curve."""
+def parameter_changes(design, values: dict) -> dict:
+    """``{design path: value}`` of the parameters (short names -> SI values); ``field_scale``
+    gives ``"field"``, the design's field curve multiplied by it."""
     changes = {}
     for name, value in values.items():
         path = PARAMETERS[name][0]
         changes[path] = (
             scale_field_curve(design.field, value) if name == "field_scale" else float(value)
         )
-    return design.updated(changes)
+    return changes
+
+
+def apply_parameters(design, values: dict):
+    """A design with the parameters (short names -> SI values) set (:func:`parameter_changes`)."""
+    return design.updated(parameter_changes(design, values))
 
 
 def current_value(design, name: str) -> float:
@@ -103,23 +109,42 @@ def current_value(design, name: str) -> float:
     return float(obj)
 
 
-@dataclass
-class _Fit:
+@dataclass(frozen=True)
+class _Fit(Result):
     """What both fits report: ``params`` (names in fit order); ``values``, ``initial``,
-    ``stderr`` (name -> fitted value, start value, standard error, SI); ``ci`` (name -> (low,
-    high) confidence interval at ``confidence``)."""
+    ``stderr`` (name -> fitted value, start value, standard error, SI, in ``units``); ``ci``
+    (name -> (low, high) confidence interval at ``confidence``). The record has them per
+    parameter under ``"name [unit]"`` (:attr:`parameters`)."""
 
-    params: tuple
-    values: dict
-    initial: dict
-    stderr: dict
-    ci: dict
-    confidence: float
+    params: tuple = quantity(None, "parameter names, in fit order", record=False)
+    values: dict = quantity(None, "name -> fitted value [units]", record=False)
+    initial: dict = quantity(None, "name -> start value [units]", record=False)
+    stderr: dict = quantity(None, "name -> standard error [units]", record=False)
+    ci: dict = quantity(None, "name -> (low, high) at confidence [units]", record=False)
+    confidence: float = quantity("-", "level of the confidence intervals")
+    units: dict = quantity(None, "name -> SI unit of the parameter", record=False)
+
+    def _parameter(self, p: str) -> dict:
+        return {
+            "initial": self.initial[p],
+            "value": self.values[p],
+            "stderr": self.stderr[p],
+            "ci": list(self.ci[p]),
+        }
+
+    @derived(None, "name [unit] -> start, fitted value, standard error, interval, in that unit")
+    def parameters(self) -> dict:
+        """``{"name [unit]": {"initial", "value", "stderr", "ci", ...}}``, in fit order."""
+        return {f"{p} [{self.units[p] or '-'}]": self._parameter(p) for p in self.params}
 
 
-@dataclass
+@dataclass(frozen=True)
 class Identification(_Fit):
     """Result of :func:`identify`.
+
+    SI fields, units in the field metadata (per parameter in :data:`PARAMETERS`);
+    :meth:`~mrshock.results.Result.to_record` gives the JSON record (not the residual series),
+    :meth:`design_changes` the fitted design fields for ``design.updated``.
 
     Attributes
     ----------
@@ -131,72 +156,60 @@ class Identification(_Fit):
         name -> (low, high) confidence interval at ``confidence``.
     correlation : ndarray
         Parameter correlation matrix.
-    design : Design
-        The input design with the fitted values (``design.updated``).
     residuals, velocity, trace_index : ndarray
         Residual model - measured [Pa] at each fitted sample, its stroke velocity [m/s] and trace.
+    fitted_changes : dict
+        design path -> fitted value (what :meth:`design_changes` returns).
     """
 
-    correlation: np.ndarray
-    design: object
-    residuals: np.ndarray
-    velocity: np.ndarray
-    trace_index: np.ndarray
-    nfev: int
-    success: bool
-    message: str
-    losses: str
-    effective_samples: float
-    names: tuple = field(default=())
-    ci_bootstrap: dict = field(default_factory=dict)
-    on_bound: list = field(default_factory=list)
-    findings: list = field(default_factory=list)
-    residual_test: dict = field(default_factory=dict)
+    correlation: np.ndarray = quantity("-", "parameter correlation matrix")
+    residuals: np.ndarray = quantity("Pa", "model - measured per fitted sample", record=False)
+    velocity: np.ndarray = quantity("m/s", "stroke velocity per fitted sample", record=False)
+    trace_index: np.ndarray = quantity(None, "trace of each fitted sample", record=False)
+    fitted_changes: dict = quantity(None, "design path -> fitted SI value", record=False)
+    nfev: int = quantity(None, "model evaluations")
+    success: bool = quantity(None, "scipy least_squares converged")
+    message: str = quantity(None, "scipy least_squares message")
+    losses: str = quantity(None, "loss model: total (Eq 31) or major (Eq 33)")
+    effective_samples: float = quantity("-", "n_eff of the intervals (AR(1) reduced)")
+    names: tuple = quantity(None, "trace names", (), record=False)
+    ci_bootstrap: dict = quantity(
+        None, "name -> block bootstrap interval", record=False, default_factory=dict
+    )
+    on_bound: list = quantity(None, "parameters on a bound", record=False, default_factory=list)
+    findings: list = quantity(None, "(severity, code, message)", default_factory=list)
+    residual_test: dict = quantity(
+        None, "lag-1 autocorrelation and runs test", default_factory=dict
+    )
 
     @property
     def ci_model(self) -> dict:
         """name -> interval with model error (:func:`hull` of ``ci`` and ``ci_bootstrap``)."""
         return hull(self.ci, self.ci_bootstrap)
 
-    @property
+    @derived(None, "fitted samples")
+    def samples(self) -> int:
+        """Number of fitted samples."""
+        return int(self.residuals.size)
+
+    @derived("Pa", "RMS of the residuals")
     def rms_residual(self) -> float:
         """RMS of the residuals [Pa]."""
         return float(np.sqrt(np.mean(self.residuals**2)))
 
-    def save(self, path):
-        """Write the fitted design with :func:`mrshock.save_design`; returns the path."""
-        from .design import save_design
-
-        return save_design(self.design, path)
-
-    def summary(self) -> dict:
-        """JSON-friendly result, units in the keys."""
-        out = {
-            "losses": self.losses,
-            "samples": int(self.residuals.size),
-            "effective_samples": self.effective_samples,
-            "rms_residual [Pa]": self.rms_residual,
-            "nfev": self.nfev,
-            "success": self.success,
-            "confidence": self.confidence,
-            "parameters": {},
-            "correlation": np.asarray(self.correlation).tolist(),
-            "residual_test": self.residual_test,
-            "findings": [list(f) for f in self.findings],
+    def _parameter(self, p: str) -> dict:
+        return {
+            "design_field": PARAMETERS[p][0],
+            **super()._parameter(p),
+            "ci_bootstrap": list(self.ci_bootstrap[p]) if p in self.ci_bootstrap else None,
+            "ci_with_model_error": list(self.ci_model[p]),
+            "on_bound": p in self.on_bound,
         }
-        for p in self.params:
-            unit = PARAMETERS[p][1]
-            out["parameters"][f"{p} [{unit}]"] = {
-                "design_field": PARAMETERS[p][0],
-                "initial": self.initial[p],
-                "value": self.values[p],
-                "stderr": self.stderr[p],
-                "ci": list(self.ci[p]),
-                "ci_bootstrap": list(self.ci_bootstrap[p]) if p in self.ci_bootstrap else None,
-                "ci_with_model_error": list(self.ci_model[p]),
-                "on_bound": p in self.on_bound,
-            }
-        return out
+
+    def design_changes(self) -> dict:
+        """``{design path: fitted value}`` (SI; a fitted ``field_scale`` gives ``"field"``, the
+        input design's field curve scaled), for ``design.updated(...)``."""
+        return dict(self.fitted_changes)
 
     def plot_residuals(self, path):
         """Residual plot: residual [kPa] against stroke velocity [m/s], one colour per trace, and
@@ -414,7 +427,8 @@ def identify(
         params=names,
         initial=start,
         confidence=confidence,
-        design=apply_parameters(design, fitted["values"]),
+        units={p: PARAMETERS[p][1] for p in names},
+        fitted_changes=parameter_changes(design, fitted["values"]),
         residuals=sol.fun,
         velocity=v,
         trace_index=idx,
@@ -683,17 +697,19 @@ def block_bootstrap(refit, names, block, n: int, rng, confidence: float) -> dict
     }
 
 
-@dataclass
+@dataclass(frozen=True)
 class RigIdentification(_Fit):
     """Result of :func:`identify_rig`: ``rig`` (fitted), ``values``, ``initial``, ``stderr``,
     ``ci`` (SI, rig field names), ``residuals`` (scaled, stroke then pressure per trace)."""
 
-    rig: object
-    residuals: np.ndarray
-    nfev: int
-    success: bool
-    correlation: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
-    effective_samples: float = 0.0
+    rig: object = quantity(None, "the fitted rig", record=False)
+    residuals: np.ndarray = quantity("-", "scaled residuals", record=False)
+    nfev: int = quantity(None, "simulations run")
+    success: bool = quantity(None, "scipy least_squares converged")
+    correlation: np.ndarray = quantity(
+        "-", "parameter correlation matrix", default_factory=lambda: np.zeros((0, 0))
+    )
+    effective_samples: float = quantity("-", "n_eff of the intervals", 0.0)
 
     def save(self, path):
         """Write the fitted rig as a rig TOML file (:func:`mrshock.droptest.save_rig`)."""
@@ -745,6 +761,7 @@ def identify_rig(
     from scipy.optimize import least_squares
 
     from .droptest import load_rig, simulate_drop
+    from .droptest.rig import field_unit
     from .trace import Trace
 
     rig = load_rig(rig)
@@ -822,6 +839,7 @@ def identify_rig(
         params=names,
         initial=start,
         confidence=confidence,
+        units={p: field_unit(p) for p in names},
         rig=rig.updated(**fitted["values"]),
         residuals=sol.fun,
         nfev=count[0],
@@ -837,5 +855,6 @@ __all__ = [
     "apply_parameters",
     "identify",
     "identify_rig",
+    "parameter_changes",
     "scale_field_curve",
 ]

@@ -1,36 +1,80 @@
 """The shape results share: frozen dataclasses with SI field names whose units live in the field
-metadata, written out by one :meth:`Result.to_record` that adds the units to the names.
+metadata, written out by one :meth:`Result.to_record` that adds the units to the names, and one
+way to feed a result back into a design, :meth:`design_changes`.
 
 A result field is declared with :func:`quantity` (``unit``: the SI unit, ``"-"`` for a ratio,
-``None`` for text and flags without one). :class:`RecordMapping` adds a read-only mapping view by
-the record's ``"name [unit]"`` keys (or the bare names), for code written against dict results.
+``None`` for text, counts and flags; ``record=False`` keeps a field, e.g. a time series or an
+input echoed back, out of the record). A value computed from the fields is declared with
+:func:`derived` and is recorded like a field. :class:`RecordMapping` adds a read-only mapping view
+by the record's ``"name [unit]"`` keys (or the bare names), for code written against dict results.
+
+Results that determine design fields have ``design_changes() -> {"dotted.path": SI value}``,
+applied with ``design.updated(changes)``; :func:`design_changes` merges those of several results.
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import MISSING, field, fields
+from pathlib import PurePath
 
 import numpy as np
 
 
-def quantity(unit: str | None, doc: str = "", default=MISSING):
-    """A dataclass field with its ``unit`` and ``doc`` in the metadata (``default`` optional)."""
-    return field(default=default, metadata={"unit": unit, "doc": doc})
+def quantity(unit: str | None, doc: str = "", default=MISSING, *, record: bool = True, **kw):
+    """A dataclass field with its ``unit`` and ``doc`` in the metadata (``default`` optional;
+    ``record=False``: not in :meth:`Result.to_record`; ``kw``: more :func:`dataclasses.field`
+    arguments, e.g. ``default_factory``)."""
+    return field(default=default, metadata={"unit": unit, "doc": doc, "record": record}, **kw)
+
+
+class _Derived(property):
+    """A property that :meth:`Result.to_record` records, with its ``unit``."""
+
+    unit: str | None = None
+
+
+def derived(unit: str | None, doc: str = ""):
+    """Decorator: a read-only property recorded by :meth:`Result.to_record` like a field::
+
+    @derived("Pa", "RMS of the residuals")
+    def rms_residual(self): ...
+    """
+
+    def wrap(fget):
+        prop = _Derived(fget, doc=fget.__doc__ or doc)
+        prop.unit = unit
+        return prop
+
+    return wrap
+
+
+def _key(name: str, unit: str | None) -> str:
+    return f"{name} [{unit}]" if unit else name
 
 
 def record_key(f) -> str:
     """``"name [unit]"`` of a dataclass field, the bare name if it has no unit."""
-    unit = f.metadata.get("unit")
-    return f"{f.name} [{unit}]" if unit else f.name
+    return _key(f.name, f.metadata.get("unit"))
 
 
-def _plain(value):
-    """numpy scalars as Python numbers (JSON-ready); arrays and the rest unchanged."""
+def plain(value):
+    """``value`` ready for JSON: a :class:`Result` as its record, arrays and tuples as lists,
+    mappings with string keys, numpy scalars as Python numbers, paths as text."""
+    if isinstance(value, Result):
+        return value.to_record()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
     if isinstance(value, np.bool_):
         return bool(value)
     if isinstance(value, (np.floating, np.integer)):
         return value.item()
+    if isinstance(value, Mapping):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if isinstance(value, PurePath):
+        return str(value)
     return value
 
 
@@ -38,15 +82,50 @@ class Result:
     """Mixin for frozen-dataclass results: :meth:`to_record` from the fields' metadata."""
 
     def to_record(self) -> dict:
-        """``{"name [unit]": value}`` of every field that is set (optional fields left at None
-        are omitted), numpy scalars as Python numbers."""
+        """``{"name [unit]": value}`` of every recorded field that is set (optional fields left
+        at None are omitted), then of the :func:`derived` values; JSON-ready (:func:`plain`)."""
         out = {}
         for f in fields(self):
+            if not f.metadata.get("record", True):
+                continue
             value = getattr(self, f.name)
             if value is None and f.default is None:
                 continue
-            out[record_key(f)] = _plain(value)
+            out[record_key(f)] = plain(value)
+        for name, d in _derived(type(self)).items():
+            out[_key(name, d.unit)] = plain(getattr(self, name))
         return out
+
+
+def _derived(cls) -> dict:
+    """{name: derived property} of a class and its bases, base first."""
+    out = {}
+    for klass in reversed(cls.__mro__):
+        out.update({k: v for k, v in vars(klass).items() if isinstance(v, _Derived)})
+    return out
+
+
+def design_changes(*results) -> dict:
+    """The merged ``design_changes()`` of ``results``, for ``design.updated(...)``.
+
+    Each design path may come from one result only: a path two results both set raises
+    InputError naming the path (which value should win is the caller's choice, not ours).
+    """
+    from .errors import InputError
+
+    merged, source = {}, {}
+    for j, result in enumerate(results):
+        for path, value in result.design_changes().items():
+            if path in merged:
+                raise InputError(
+                    path,
+                    f"set by result {source[path]} ({type(results[source[path]]).__name__}) and "
+                    f"result {j} ({type(result).__name__})",
+                    "each design path from one result only (apply them one after the other to "
+                    "let the later win)",
+                )
+            merged[path], source[path] = value, j
+    return merged
 
 
 class RecordMapping(Result, Mapping):
@@ -60,7 +139,7 @@ class RecordMapping(Result, Mapping):
         value = getattr(self, names[key])
         if value is None:
             raise KeyError(key)
-        return _plain(value)
+        return plain(value)
 
     def __iter__(self):
         return iter(self.to_record())

@@ -25,12 +25,13 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
 from ..paper import GRAVITY
+from ..results import Result, quantity
 from ..valve import damping_force_eq3, pressure_drop
 from .velocity import estimate_velocity
 
@@ -111,14 +112,25 @@ def phase_labels(velocity, threshold: float = PHASE_THRESHOLD) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class WindowMetrics:
+class WindowMetrics(Result):
     """Errors of one model over one window: samples, RMS error [Pa], RMS relative error [-].
 
     For an empty window ``n = 0`` and the errors are ``None`` (reported as "n/a")."""
 
-    n: int
-    rms_error: float | None
-    rms_relative_error: float | None
+    n: int = quantity(None, "samples in the window")
+    rms_error: float | None = quantity("Pa", "sqrt(mean_W (dP_model - dP_meas)^2)")
+    rms_relative_error: float | None = quantity(
+        "-", "sqrt(mean_W ((dP_model - dP_meas) / dP_meas)^2)"
+    )
+
+
+@dataclass(frozen=True)
+class MaxError(Result):
+    """Error of the maximum pressure drop over the first compression: max of the model minus max
+    of the measurement [Pa], and relative to the measured maximum [-]."""
+
+    error: float = quantity("Pa", "max model - max measured")
+    relative: float = quantity("-", "error / max measured")
 
 
 def window_error(model, measured, mask) -> WindowMetrics:
@@ -224,9 +236,12 @@ def impact_energy(
     return float(impact_energy_eq39(ms, mu, v0, z1_eq, s_eq, g)), how
 
 
-@dataclass
-class Comparison:
+@dataclass(frozen=True)
+class Comparison(Result):
     """Model against measurement along one trace (see the module docstring for definitions).
+
+    SI fields, units in the field metadata; :meth:`~mrshock.results.Result.to_record` gives the
+    numbers (not the series along the trace) with the units in the keys, for JSON.
 
     Attributes
     ----------
@@ -235,72 +250,45 @@ class Comparison:
         Median coil current of the trace [A].
     impact_energy : float or None
         Eq 39 [J]; ``impact_energy_note`` says how it was obtained or why not.
-    time, stroke, velocity, measured : ndarray
-        [s], [m], estimated stroke velocity [m/s], measured P1 - P2 [Pa].
-    models : dict
-        "total" / "major" -> model pressure drop along the trace [Pa].
-    phases : ndarray
-        Phase labels (:func:`phase_labels`).
     errors : dict
         window name -> model -> :class:`WindowMetrics`.
-    max_measured : float
+    max_pressure_drop : float
         Maximum measured pressure drop over the first compression [Pa].
-    max_error : dict
-        model -> (max model - max measured [Pa], relative [-]) over the first compression.
-    energies : dict
+    max_pressure_drop_error : dict
+        model -> :class:`MaxError` over the first compression.
+    dissipated_energy : dict
         "first_compression" / "whole_event" -> "measured" / "total" / "major" -> energy [J].
     findings : list
         (severity, code, message) of the physical checks: "energy" (dissipated energy above the
         impact energy by more than 5 %, or a non-positive impact energy).
     notes : list
         What was adapted (a slow test's phase threshold).
+    time, stroke, velocity, measured : ndarray
+        [s], [m], estimated stroke velocity [m/s], measured P1 - P2 [Pa] (not recorded).
+    models : dict
+        "total" / "major" -> model pressure drop along the trace [Pa] (not recorded).
+    phases : ndarray
+        Phase labels (:func:`phase_labels`, not recorded).
     """
 
-    name: str
-    current: float
-    impact_energy: float | None
-    impact_energy_note: str
-    time: np.ndarray
-    stroke: np.ndarray
-    velocity: np.ndarray
-    measured: np.ndarray
-    models: dict
-    phases: np.ndarray
-    errors: dict
-    max_measured: float
-    max_error: dict
-    energies: dict
-    strut_inner_diameter: float
-    windows: tuple = field(default=PAPER_WINDOWS)
-    findings: list = field(default_factory=list)
-    notes: list = field(default_factory=list)
-
-    def summary(self) -> dict:
-        """JSON-friendly numbers, keys carrying their units."""
-        out = {
-            "name": self.name,
-            "current [A]": self.current,
-            "impact_energy [J]": self.impact_energy,
-            "impact_energy_note": self.impact_energy_note,
-            "errors": {},
-            "max_pressure_drop [Pa]": self.max_measured,
-            "max_pressure_drop_error": {},
-            "dissipated_energy [J]": self.energies,
-            "findings": [list(f) for f in self.findings],
-            "notes": self.notes,
-        }
-        for w, per_model in self.errors.items():
-            out["errors"][w] = {
-                m: {
-                    "n": e.n,
-                    "rms_error [Pa]": e.rms_error,
-                    "rms_relative_error [-]": e.rms_relative_error,
-                }
-                for m, e in per_model.items()
-            }
-        for m, (a, r) in self.max_error.items():
-            out["max_pressure_drop_error"][m] = {"error [Pa]": a, "relative [-]": r}
-        return out
+    name: str = quantity(None, "test name")
+    current: float = quantity("A", "median coil current of the trace")
+    impact_energy: float | None = quantity("J", "Eq 39 (None: not computed)")
+    impact_energy_note: str = quantity(None, "how the impact energy was obtained, or why not")
+    errors: dict = quantity(None, "window -> model -> WindowMetrics")
+    max_pressure_drop: float = quantity("Pa", "largest measured P1 - P2, first compression")
+    max_pressure_drop_error: dict = quantity(None, "model -> MaxError, first compression")
+    dissipated_energy: dict = quantity("J", "part of the event -> measured / model -> energy")
+    time: np.ndarray = quantity("s", record=False)
+    stroke: np.ndarray = quantity("m", record=False)
+    velocity: np.ndarray = quantity("m/s", "estimated stroke velocity", record=False)
+    measured: np.ndarray = quantity("Pa", "measured P1 - P2", record=False)
+    models: dict = quantity("Pa", "model -> P1 - P2 along the trace", record=False)
+    phases: np.ndarray = quantity(None, "phase labels", record=False)
+    strut_inner_diameter: float = quantity("m", "D_1 of the design", record=False)
+    windows: tuple = quantity(None, "the error windows", PAPER_WINDOWS, record=False)
+    findings: list = quantity(None, "(severity, code, message)", default_factory=list)
+    notes: list = quantity(None, "what was adapted", default_factory=list)
 
 
 def compare(
@@ -387,7 +375,7 @@ def compare(
     e_max = float(np.max(meas[first_mask]))
     for m in MODELS:
         diff = float(np.max(models[m][first_mask])) - e_max
-        max_error[m] = (diff, diff / e_max)
+        max_error[m] = MaxError(diff, diff / e_max)
     energies = {}
     for key, mask in (("first_compression", first_mask), ("whole_event", None)):
         energies[key] = {"measured": dissipated_energy(d1, meas, trace.stroke, mask)}
@@ -426,9 +414,9 @@ def compare(
         models=models,
         phases=phases,
         errors=errors,
-        max_measured=e_max,
-        max_error=max_error,
-        energies=energies,
+        max_pressure_drop=e_max,
+        max_pressure_drop_error=max_error,
+        dissipated_energy=energies,
         strut_inner_diameter=d1,
         windows=wins,
         findings=findings,
@@ -451,7 +439,7 @@ def paper_table(comparisons, by: str = "impact_energy", window: str = "compressi
     for c in comparisons:
         if window not in c.errors:
             raise InputError("window", window, f"one of {list(c.errors)}")
-        e = c.energies["whole_event"]
+        e = c.dissipated_energy["whole_event"]
         row = {
             "Test": c.name,
             ("Impact energy [J]" if by == "impact_energy" else "Input current [A]"): c.impact_energy

@@ -85,12 +85,12 @@ def max_error_table(comparisons):
         row = {
             "Test": c.name,
             "Current [A]": c.current,
-            "Max pressure drop, experiment [kPa]": c.max_measured / 1e3,
+            "Max pressure drop, experiment [kPa]": c.max_pressure_drop / 1e3,
         }
         for m, label in MODELS.items():
-            a, r = c.max_error[m]
-            row[f"Max pressure drop error, {label} [kPa]"] = a / 1e3
-            row[f"Max pressure drop error, {label} [%]"] = 100 * r
+            e = c.max_pressure_drop_error[m]
+            row[f"Max pressure drop error, {label} [kPa]"] = e.error / 1e3
+            row[f"Max pressure drop error, {label} [%]"] = 100 * e.relative
         rows.append(row)
     return pd.DataFrame(rows)
 
@@ -106,7 +106,7 @@ def energy_table(comparisons):
             ("first_compression", "first compression"),
             ("whole_event", "whole event"),
         ):
-            e = c.energies[part]
+            e = c.dissipated_energy[part]
             row[f"Dissipated, {label}, experiment [J]"] = e["measured"]
             for m, lab in MODELS.items():
                 row[f"Dissipated, {label}, {lab} [J]"] = e[m]
@@ -219,15 +219,15 @@ def write_analysis(
             f"<p>{html.escape(c.name)}: impact energy {html.escape(c.impact_energy_note)}"
             f"</p><img src='{png.name}' alt='{html.escape(c.name)}' width='100%'>"
         )
-    summary = {"tests": [c.summary() for c in comparisons]}
+    summary = {"tests": [c.to_record() for c in comparisons]}
     if meta:
         summary["meta"] = meta
     if identification is not None:
         png = identification.plot_residuals(out / "residuals.png")
-        summary["identification"] = identification.summary()
+        summary["identification"] = identification.to_record()
         parts.append(
             "<h2>Identification</h2><pre>"
-            + html.escape(json.dumps(identification.summary(), indent=1))
+            + html.escape(json.dumps(identification.to_record(), indent=1))
             + "</pre>"
             f"<img src='{png.name}' alt='residuals' width='100%'>"
         )

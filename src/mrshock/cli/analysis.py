@@ -270,7 +270,7 @@ def analyze(
 
     for c in comparisons:
         e = c.errors["compression"]
-        w = c.energies["whole_event"]
+        w = c.dissipated_energy["whole_event"]
         ie = "n/a" if c.impact_energy is None else f"{c.impact_energy:.1f}"
         typer.echo(
             f"{c.name}: I = {c.current:.3g} A, impact energy {ie} J, dissipated "
@@ -500,7 +500,7 @@ def fit(
                 bootstrap=bootstrap,
                 progress=progress,
             )
-            d = result.design
+            d = d.updated(result.design_changes())
         rig_result = None
         if rig_names:
             rig_result = identify_rig(
@@ -508,11 +508,12 @@ def fit(
             )
     findings = []
     if result is not None:
+        from ..design import save_design
         from ..provenance import stamp_toml
 
-        stamp_toml(result.save(out), provenance)
+        stamp_toml(save_design(d, out), provenance)
         result.plot_residuals(out.with_suffix(".residuals.png"))
-        _write_summary(out.with_suffix(".json"), result.summary(), provenance)
+        _write_summary(out.with_suffix(".json"), result.to_record(), provenance)
         for p in result.params:
             lo, hi = result.ci[p]
             boot = result.ci_bootstrap.get(p)

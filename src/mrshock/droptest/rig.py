@@ -203,12 +203,16 @@ def field_path(attr: str) -> str:
     return _PATHS.get(attr, f"rig.{attr}")
 
 
-def rig_value_text(rig, attr) -> str:
-    """A rig value as text with its SI unit (``"0.00045 m^3"``)."""
+def field_unit(attr: str) -> str:
+    """The SI unit of a :class:`Rig` attribute (``"gas_volume"`` -> ``"m^3"``; ``""``: none)."""
     from ..units import SI_UNITS
 
-    unit = SI_UNITS[_DIMENSIONS[attr]] if attr in _DIMENSIONS else ""
-    return f"{getattr(rig, attr):g} {unit}".strip()
+    return SI_UNITS[_DIMENSIONS[attr]] if attr in _DIMENSIONS else ""
+
+
+def rig_value_text(rig, attr) -> str:
+    """A rig value as text with its SI unit (``"0.00045 m^3"``)."""
+    return f"{getattr(rig, attr):g} {field_unit(attr)}".strip()
 
 
 @dataclass(frozen=True)

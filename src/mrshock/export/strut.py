@@ -56,17 +56,9 @@ class StrutState(Result):
         "m3/s", "flow rate through the bypass Q_b = Q - Q_o (0 in compression)"
     )
 
-    def to_record(self) -> dict:
-        """``{"name [unit]": value}`` of every quantity (floats for scalar inputs)."""
-        return {k: _out(v) for k, v in super().to_record().items()}
-
 
 #: name -> (unit, meaning) of the strut's output quantities (from :class:`StrutState`'s fields).
 QUANTITIES = {f.name: (f.metadata["unit"], f.metadata["doc"]) for f in fields(StrutState)}
-
-
-def _out(a):
-    return float(a) if np.ndim(a) == 0 else a
 
 
 def strut_state(design, rig, stroke, stroke_velocity, current=0.0, losses="total") -> StrutState:
