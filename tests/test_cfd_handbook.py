@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mrshock
-from mrshock.cfd import cfd_settings, loss_coefficients, updated_design
+from mrshock.cfd import cfd_settings, loss_coefficients
 from mrshock.cfd.analytic import (
     annular_couette_flow,
     annular_couette_profile,
@@ -28,6 +28,7 @@ from mrshock.cfd.handbook import (
 )
 from mrshock.errors import DesignError, GeometryError, InputError, UnitError
 from mrshock.hydraulics import friction_factor_reynolds_eq12
+from mrshock.results import design_changes
 
 DESIGN = mrshock.designs.kang2021()
 
@@ -85,7 +86,7 @@ def test_handbook_terms_and_flows():
     assert reb.loss_coefficients["losses.bypass_rebound"] < 14.25
     q = sum(p.flow_rate for p in reb.paths.values())
     assert q == pytest.approx(math.pi / 4 * 0.057**2 * 1.33, rel=1e-9)
-    new = updated_design(DESIGN, comp, reb)
+    new = DESIGN.updated(design_changes(comp, reb))
     assert new.losses.orifice_compression == comp.paths["orifice"].total
 
 

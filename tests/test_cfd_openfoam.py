@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import mrshock
-from mrshock.cfd import CfdRunError, OpenFOAMNotFoundError, foam, loss_coefficients, updated_design
+from mrshock.cfd import CfdRunError, OpenFOAMNotFoundError, foam, loss_coefficients
 from mrshock.cfd.analytic import annular_couette_profile, annular_poiseuille_gradient
 from mrshock.cfd.annulus import friction_factor_reynolds, run_annulus
 from mrshock.errors import GeometryError
@@ -91,7 +91,7 @@ def test_compression_coarse(tmp_path):
     assert r.entry_length is not None and 0 < r.entry_length < G.valve_length
     assert (tmp_path / "c" / "log.simpleFoam").exists()
     assert r.averaging_window == (350, 500) and not r.converged
-    new = updated_design(DESIGN, r)
+    new = DESIGN.updated(r.design_changes())
     assert new.losses.orifice_compression == k
     # the three terms read from the fields are losses (each against its independent reference
     # on the converged mesh: test_compression_loss_terms_against_handbook_physics)
@@ -302,12 +302,12 @@ def test_cli_cfd_keeps_log_and_writes_design(tmp_path):
     assert (out / "fields_compression.png").stat().st_size > 10_000
     design = mrshock.load_design(new)
     k = summary["loss_coefficients [-]"]["losses.orifice_compression"]
-    dp, q_o = summary["pressure_drop [MPa]"] * 1e6, summary["orifice_flow [L/s]"] / 1e3
+    dp, q_o = summary["pressure_drop [Pa]"], summary["orifice_flow [m^3/s]"]
     assert k == pytest.approx(eq37(dp, q_o), rel=1e-9)
-    assert "entry_length_pressure [mm]" in summary
+    assert "entry_length_pressure [m]" in summary
     assert design.losses.orifice_compression == pytest.approx(k, rel=1e-12)
-    entry = summary["entry_length_pressure [mm]"] or summary["entry_length [mm]"]
-    assert design.geometry.entry_length == pytest.approx(entry / 1e3)
+    entry = summary["entry_length_pressure [m]"] or summary["entry_length [m]"]
+    assert design.geometry.entry_length == pytest.approx(entry)
 
 
 def _solver_lines(pressures, flows):

@@ -61,15 +61,15 @@ def test_tables_meet_their_bound_on_random_points(kang, tables):
         [np.interp(v, t.stroke_velocity, t.valve_force[:, j]) for j in range(t.current.size)]
     )
     interp = np.array([np.interp(i[k], t.current, along_v[:, k]) for k in range(v.size)])
-    assert np.max(np.abs(interp - exact)) <= t.valve_bound
-    assert t.valve_bound == pytest.approx(1e-3 * np.max(np.abs(t.valve_force)))
+    assert np.max(np.abs(interp - exact)) <= t.valve_table_bound
+    assert t.valve_table_bound == pytest.approx(1e-3 * np.max(np.abs(t.valve_force)))
     s = rng.uniform(0.0, 0.2, 2000)
     gas = strut_state(kang, "kang2021", s, 0.0).pneumatic_force
-    assert np.max(np.abs(np.interp(s, t.stroke, t.gas_force) - gas)) <= t.gas_bound
+    assert np.max(np.abs(np.interp(s, t.stroke, t.gas_force) - gas)) <= t.gas_table_bound
     # a coarser table (every other point) misses the bound: the sizing is not slack
     coarse = np.interp(v, t.stroke_velocity[::2], t.valve_force[::2, -1])
     st1 = strut_state(kang, "kang2021", 0.0, v, 1.5)
-    assert np.max(np.abs(coarse - (st1.strut_force - st1.pneumatic_force))) > t.valve_bound
+    assert np.max(np.abs(coarse - (st1.strut_force - st1.pneumatic_force))) > t.valve_table_bound
 
 
 def _jsbsim_drop(tmp_path, design, rig, mass, sink_speed, current, duration=0.3, dt=1e-4):
@@ -226,7 +226,7 @@ def test_jsbsim_gear_force_is_the_strut_at_every_step(jsb_root, kang, tables):
     strut = np.maximum(strut_state(kang, "kang2021", c, v, 0.0).strut_force, 0.0)
     on_stop = c > _rig().stroke_limit
     assert on_stop.sum() > 10 and strut[on_stop].max() > 0.5 * f.max()
-    assert np.max(np.abs(f - strut)) <= tables.gas_bound + tables.valve_bound
+    assert np.max(np.abs(f - strut)) <= tables.gas_table_bound + tables.valve_table_bound
 
 
 @pytest.mark.xfail(

@@ -190,7 +190,7 @@ def test_table1_valve_controllable_force_against_paper(kang, valve_result):
     """Controllable force at 2 m/s with the fitted field curve next to §3.4 (0.9025, 1.661,
     2.095 kN) within the issue's 15 %."""
     res, _ = valve_result
-    fitted = res.updated_design(kang)
+    fitted = kang.updated(res.design_changes())
     v = paper.CONTROLLABLE_FORCE_VELOCITY
     for current, ref in paper.DESIGN_CONTROLLABLE_FORCE.items():
         assert float(controllable_force(fitted, v, current)) == pytest.approx(ref, rel=0.15)

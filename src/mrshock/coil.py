@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .inputs import finite_array
+from .results import Result, derived, quantity
 
 #: Temperature coefficient of resistance of annealed copper at 20 degC [1/K] (IEC 60028:1925,
 #: International Annealed Copper Standard: 0.00393 /K at 20 degC; also ASTM B193).
@@ -216,10 +217,12 @@ def inductance(design, current) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class CoilRating:
+class CoilRating(Result):
     """The coils of a design at given currents and an ambient temperature, SI throughout.
 
-    Arrays are per current; the limits are scalars.
+    Arrays are per current; the limits are scalars. Units and meanings are in the field
+    metadata; :meth:`~mrshock.results.Result.to_record` gives them with the units in the keys
+    (infinite values, a runaway, stay ``inf``).
 
     Attributes
     ----------
@@ -241,42 +244,27 @@ class CoilRating:
     supply_steady_current : the current the supply holds once the coil is hot [A].
     """
 
-    current: np.ndarray
-    ambient_temperature: float
-    thermal_resistance: float
-    temperature_limit: float
-    supply_voltage: float
-    wire_length: float
-    wire_area: float
-    resistance_ambient: float
-    current_density: np.ndarray
-    inductance: np.ndarray
-    time_constant: np.ndarray
-    wire_temperature: np.ndarray
-    power: np.ndarray
-    thermal_current: float
-    supply_current: float
-    supply_steady_current: float
+    current: np.ndarray = quantity("A", "coil current I")
+    ambient_temperature: float = quantity("K", "T_a, the fluid's temperature")
+    thermal_resistance: float = quantity("K/W", "R_th, winding to fluid")
+    temperature_limit: float = quantity("K", "insulation limit T_lim")
+    supply_voltage: float = quantity("V", "supply voltage")
+    wire_length: float = quantity("m", "total wire length")
+    wire_area: float = quantity("m^2", "bare wire cross-section")
+    resistance_ambient: float = quantity("ohm", "R(T_a), what a short drop sees")
+    current_density: np.ndarray = quantity("A/m^2", "J = I / A_wire")
+    inductance: np.ndarray = quantity("H", "secant L")
+    time_constant: np.ndarray = quantity("s", "L / R(T_a)")
+    wire_temperature: np.ndarray = quantity("K", "steady winding temperature (inf: runaway)")
+    power: np.ndarray = quantity("W", "steady I^2 R(T) (inf: runaway)")
+    thermal_current: float = quantity("A", "largest steady current within T_lim")
+    supply_current: float = quantity("A", "V / R(T_a), the most the supply drives cold")
+    supply_steady_current: float = quantity("A", "the current the supply holds once hot")
 
-    @property
+    @derived("A", "largest steady current both the insulation and the supply allow")
     def continuous_current(self) -> float:
         """Largest steady current [A] both the insulation and the supply allow."""
         return min(self.thermal_current, self.supply_steady_current)
-
-    def to_record(self) -> dict:
-        """Columns with units in their names (per current), then the limits."""
-        return {
-            "current [A]": self.current,
-            "resistance_ambient [ohm]": self.resistance_ambient,
-            "current_density [A/mm^2]": self.current_density / 1e6,
-            "inductance [H]": self.inductance,
-            "time_constant [ms]": self.time_constant * 1e3,
-            "wire_temperature [degC]": self.wire_temperature - 273.15,
-            "power [W]": self.power,
-            "thermal_current [A]": self.thermal_current,
-            "supply_current [A]": self.supply_current,
-            "supply_steady_current [A]": self.supply_steady_current,
-        }
 
 
 def coil_rating(design, current=None, ambient_temperature=None) -> CoilRating:

@@ -2,7 +2,8 @@
 
 Two ways: a handbook estimate (:mod:`mrshock.cfd.handbook`, always available) and axisymmetric
 CFD with OpenFOAM v1912 (:mod:`mrshock.cfd.valve`, needs the ``openfoam`` binaries). Both end in
-the design's total loss coefficients (Eq 37, 38) so that ``Design.updated`` can take them.
+the design's total loss coefficients (Eq 37, 38): ``design.updated(result.design_changes())``, or
+for several results ``design.updated(mrshock.results.design_changes(*results))``.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ __all__ = [
     "OpenFOAMNotFoundError",
     "cfd_settings",
     "loss_coefficients",
-    "updated_design",
 ]
 
 
@@ -36,7 +36,9 @@ def loss_coefficients(
     options : for "cfd": ``case_dir``, ``progress`` and any :class:`CfdSettings` field.
 
     Both results have ``loss_coefficients``: a dict of design keys ("losses.orifice_compression",
-    or "losses.orifice_rebound" and "losses.bypass_rebound") to values.
+    or "losses.orifice_rebound" and "losses.bypass_rebound") to values; ``design_changes()``
+    (those, and from a compression CFD run the entry length) for ``design.updated``;
+    ``to_record()``, the JSON record with the units in the keys (``mrshock losses`` writes it).
     """
     from ..errors import InputError
 
@@ -51,13 +53,3 @@ def loss_coefficients(
 
         return run_valve(design, stroke_velocity, mode, **options)
     raise InputError("method", method, '"handbook" or "cfd"')
-
-
-def updated_design(design, *results):
-    """The design with the loss coefficients (and, from a compression CFD run, the entry length)
-    of the given results written in."""
-    changes = {}
-    for result in results:
-        updates = getattr(result, "design_updates", None)
-        changes.update(updates() if updates else result.loss_coefficients)
-    return design.updated(changes)

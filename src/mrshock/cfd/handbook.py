@@ -14,12 +14,13 @@ here by hand; the laminar expansion from a momentum balance with the exit veloci
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import InputError
 from ..hydraulics import LAMINAR_REYNOLDS_LIMIT, flow_rate_eq5, friction_factor_reynolds_eq12
+from ..results import Result, derived, quantity
 from .analytic import annular_poiseuille_profile
 
 #: Shah (1978) constants for parallel plates: K(inf) and the blending constant C of Eq (shah).
@@ -160,33 +161,35 @@ def recoil_valve_terms(design, flow_rate, lift, land):
 
 
 @dataclass(frozen=True)
-class HandbookPath:
-    """Handbook loss estimate of one annular path (velocity heads on its mean gap velocity)."""
+class HandbookPath(Result):
+    """Handbook loss estimate of one annular path (velocity heads on its mean gap velocity);
+    units in the field metadata."""
 
-    path: str
-    flow_rate: float
-    gap_velocity: float
-    gap_reynolds: float
-    chamber_reynolds: float
-    area_ratio: float
-    terms: dict = field(default_factory=dict)
-    methods: dict = field(default_factory=dict)
+    path: str = quantity(None, '"orifice" or "bypass"')
+    flow_rate: float = quantity("m^3/s", "Q through the path")
+    gap_velocity: float = quantity("m/s", "mean gap velocity")
+    gap_reynolds: float = quantity("-", "Re on the hydraulic diameter 2 t")
+    chamber_reynolds: float = quantity("-", "Re of the chamber flow on D_1")
+    area_ratio: float = quantity("-", "gap area / piston area")
+    terms: dict = quantity("-", "term -> k", default_factory=dict)
+    methods: dict = quantity(None, "term -> correlation used", default_factory=dict)
 
-    @property
+    @derived("-", "sum k")
     def total(self) -> float:
         """sum k [-]."""
         return float(sum(self.terms.values()))
 
 
 @dataclass(frozen=True)
-class HandbookResult:
-    """Handbook loss coefficients for one operating point (mode, stroke velocity)."""
+class HandbookResult(Result):
+    """Handbook loss coefficients for one operating point (mode, stroke velocity); the record
+    (:meth:`~mrshock.results.Result.to_record`) has each path's terms."""
 
-    mode: str
-    stroke_velocity: float
-    paths: dict
+    mode: str = quantity(None, '"compression" or "rebound"')
+    stroke_velocity: float = quantity("m/s", "stroke speed |s_dot|")
+    paths: dict = quantity(None, "path -> HandbookPath")
 
-    @property
+    @derived("-", "design loss key -> total sum k")
     def loss_coefficients(self) -> dict:
         """The design's loss keys with values: losses.orifice_compression etc."""
         out = {}
@@ -196,6 +199,10 @@ class HandbookResult:
             out["losses.orifice_rebound"] = self.paths["orifice"].total
             out["losses.bypass_rebound"] = self.paths["bypass"].total
         return out
+
+    def design_changes(self) -> dict:
+        """The loss coefficients, for ``design.updated``."""
+        return self.loss_coefficients
 
 
 def handbook_path(design, path: str, flow_rate: float, valve_length: float | None = None):

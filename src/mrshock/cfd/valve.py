@@ -41,7 +41,7 @@ import math
 import re
 import tempfile
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -53,6 +53,7 @@ from ..hydraulics import (
     orifice_loss_coefficient_eq37,
 )
 from ..hydraulics import loss_coefficients as core_loss_coefficients
+from ..results import Result, quantity
 from . import foam
 from .analytic import annular_couette_flow, annular_poiseuille_gradient
 from .annulus import run_annulus
@@ -89,9 +90,11 @@ _ROLES = {
 }
 
 
-@dataclass
-class CfdResult:
-    """What one valve CFD run gives (SI; pressures in Pa, flows in m^3/s).
+@dataclass(frozen=True)
+class CfdResult(Result):
+    """What one valve CFD run gives (SI; pressures in Pa, flows in m^3/s; units and meanings in
+    the field metadata, :meth:`~mrshock.results.Result.to_record` gives the JSON record, without
+    the profiles, fields and settings).
 
     ``pressure_drop`` is P_1 - P_2: the inlet's area-averaged pressure over the averaging window
     minus the outlet's mixed-out pressure ``outlet_mixed_pressure`` (see
@@ -117,33 +120,36 @@ class CfdResult:
     iterations ran.
     """
 
-    mode: str
-    stroke_velocity: float
-    flow_rate: float
-    pressure_drop: float
-    outlet_mixed_pressure: float
-    pressure_drop_std: float
-    orifice_flow: float
-    bypass_flow: float
-    entry_length: float | None
-    entry_length_pressure: float | None
-    loss_coefficients: dict
-    terms: dict
-    axial_pressure: tuple
-    centreline_velocity: tuple  # (x [m], peak u [m/s], fully developed peak [m/s]) in the gap
-    residuals: dict
-    averaging_window: tuple | None
-    converged: bool
-    iterations: int
-    bypass_loss_exact_couette: float | None
-    cells: int
-    wall_time: float
-    case_dir: Path
-    settings: CfdSettings
-    fields: dict = field(default_factory=dict, repr=False)
+    mode: str = quantity(None, '"compression" or "rebound"')
+    stroke_velocity: float = quantity("m/s", "stroke speed |s_dot|")
+    flow_rate: float = quantity("m^3/s", "Q through the valve (Eq 5)")
+    pressure_drop: float = quantity("Pa", "P_1 - P_2, inlet average minus outlet mixed-out")
+    outlet_mixed_pressure: float = quantity("Pa", "mixed-out outlet pressure")
+    pressure_drop_std: float = quantity("Pa", "std of the inlet pressure over the window")
+    orifice_flow: float = quantity("m^3/s", "Q_o")
+    bypass_flow: float = quantity("m^3/s", "Q_b")
+    entry_length: float | None = quantity("m", "99 % velocity criterion (None: not reached)")
+    entry_length_pressure: float | None = quantity("m", "pressure-gradient criterion (Fig. 5a)")
+    loss_coefficients: dict = quantity("-", "design loss key -> total sum k (Eq 37, 38)")
+    terms: dict = quantity("-", "compression: contraction, developing, expansion")
+    axial_pressure: tuple = quantity(None, "(x [m], p [Pa]) on the mid-radius", record=False)
+    centreline_velocity: tuple = quantity(
+        None, "(x [m], peak u [m/s], fully developed peak [m/s]) in the gap", record=False
+    )
+    residuals: dict = quantity("-", "final initial residual per field")
+    averaging_window: tuple | None = quantity("iteration", "(first, last) averaged")
+    converged: bool = quantity(None, "settled before the averaging window")
+    iterations: int = quantity(None, "SIMPLE iterations run")
+    bypass_loss_exact_couette: float | None = quantity("-", "rebound: exact Couette bypass k")
+    cells: int = quantity(None, "mesh cells")
+    wall_time: float = quantity("s", "wall time of the run")
+    case_dir: Path = quantity(None, "the OpenFOAM case folder")
+    settings: CfdSettings = quantity(None, "settings of the run", record=False)
+    fields: dict = quantity(None, "cell fields", record=False, default_factory=dict, repr=False)
 
-    def design_updates(self) -> dict:
-        """The design fields this run determines (for ``Design.updated``).
+    def design_changes(self) -> dict:
+        """The design fields this run determines (for ``design.updated``): its
+        ``loss_coefficients``.
 
         In compression also the entry length, read as the paper reads it from its Fig. 5a (the
         pressure-gradient criterion, ``entry_length_pressure``), else the velocity criterion.

@@ -103,7 +103,7 @@ def field(
         with np.errstate(invalid="ignore", divide="ignore"):
             cols["circuit / FEM - 1 [%]"] = 100 * (circuit_h / res.mean_field - 1)
     if fit:
-        fitted = res.updated_design(d)
+        fitted = d.updated(res.design_changes())
         cols[f"controllable force at {velocity:g} m/s [kN]"] = (
             np.asarray(controllable_force(fitted, velocity, res.currents)) / 1e3
         )

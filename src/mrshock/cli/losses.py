@@ -47,14 +47,15 @@ def losses(
     """Total loss coefficients sum k [-] of the orifice (and bypass in rebound) for Eq 11, 20, 23,
     with pressure drop [MPa], flow split [L/s], entry length [mm] (99 % velocity and pressure
     gradient within 1 %) and, in compression, the loss split into contraction, developing and
-    expansion [-] (CFD). Results in
-    OUT/losses.json; for CFD the OpenFOAM cases with their logs and a field figure stay in OUT."""
+    expansion [-] (CFD). Results in OUT/losses.json (each result's record, SI, units in the
+    keys); for CFD the OpenFOAM cases with their logs and a field figure stay in OUT."""
     from .. import save_design
     from .._files import output_file, output_folder
-    from ..cfd import loss_coefficients, updated_design
+    from ..cfd import loss_coefficients
     from ..designs import resolve
     from ..errors import InputError
     from ..provenance import stamp_toml
+    from ..results import design_changes
 
     d = resolve(design)
     modes = {
@@ -86,19 +87,7 @@ def losses(
     for i, (m, v) in enumerate(zip(modes, speeds)):
         if method == "handbook":
             r = loss_coefficients(d, v, m, method="handbook")
-            summary[m] = {
-                "stroke_velocity [m/s]": abs(v),
-                "paths": {
-                    name: {
-                        "terms [-]": p.terms,
-                        "methods": p.methods,
-                        "total [-]": p.total,
-                        "flow_rate [L/s]": p.flow_rate * 1e3,
-                        "gap_reynolds [-]": p.gap_reynolds,
-                    }
-                    for name, p in r.paths.items()
-                },
-            }
+            summary[m] = r.to_record()
             for name, p in r.paths.items():
                 terms = ", ".join(f"{k} {t:.3f}" for k, t in p.terms.items())
                 typer.echo(
@@ -110,28 +99,7 @@ def losses(
             from ..cfd.figures import plot_fields
 
             figure = plot_fields(r, out / f"fields_{m}.png")
-            summary[m] = {
-                "stroke_velocity [m/s]": r.stroke_velocity,
-                "pressure_drop [MPa]": r.pressure_drop / 1e6,
-                "pressure_drop_std [MPa]": r.pressure_drop_std / 1e6,
-                "orifice_flow [L/s]": r.orifice_flow * 1e3,
-                "bypass_flow [L/s]": r.bypass_flow * 1e3,
-                "entry_length [mm]": None if r.entry_length is None else r.entry_length * 1e3,
-                "entry_length_pressure [mm]": None
-                if r.entry_length_pressure is None
-                else r.entry_length_pressure * 1e3,
-                "loss_coefficients [-]": r.loss_coefficients,
-                "terms [-]": r.terms,
-                "final_residuals [-]": r.residuals,
-                "averaging_window [iterations]": None
-                if r.averaging_window is None
-                else list(r.averaging_window),
-                "converged": r.converged,
-                "cells": r.cells,
-                "wall_time [s]": r.wall_time,
-                "case": str(r.case_dir),
-                "figure": str(figure),
-            }
+            summary[m] = {**r.to_record(), "figure": str(figure)}
             entry = ", ".join(
                 f"{'not reached' if le is None else f'{le * 1e3:.1f} mm'} ({how})"
                 for le, how in (
@@ -154,7 +122,8 @@ def losses(
     (out / "losses.json").write_text(json.dumps(summary, indent=2))
     typer.echo(f"results: {out / 'losses.json'}")
     if write_design is not None:
-        path = stamp_toml(save_design(updated_design(d, *results), write_design), record)
+        changes = design_changes(*results)
+        path = stamp_toml(save_design(d.updated(changes), write_design), record)
         typer.echo(f"design written: {path}")
 
 

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..results import Result, derived, quantity
 from .strut import strut_state
 
 #: [m] per ft, [N] per lbf (exact definitions).
@@ -43,34 +44,37 @@ DEFAULT_TOLERANCE = 1e-3
 
 
 @dataclass(frozen=True)
-class GearTables:
+class GearTables(Result):
     """The tabulated strut of a JSBSim gear unit, SI.
 
     ``stroke`` [m] and ``gas_force`` [N]; ``stroke_velocity`` [m/s], ``current`` [A] and
     ``valve_force`` [N] (rows velocity, columns current); the largest interpolation errors found on
-    the check grid [N] and the bound they were sized for [N].
+    the check grid [N] and the bound they were sized for [N]. The record
+    (:meth:`~mrshock.results.Result.to_record`) has the table sizes and errors; the tables
+    themselves are in the XML.
     """
 
-    stroke: np.ndarray
-    gas_force: np.ndarray
-    stroke_velocity: np.ndarray
-    current: np.ndarray
-    valve_force: np.ndarray
-    gas_error: float
-    valve_error: float
-    gas_bound: float
-    valve_bound: float
+    stroke: np.ndarray = quantity("m", "gas table breakpoints", record=False)
+    gas_force: np.ndarray = quantity("N", "gas spring force at the strokes", record=False)
+    stroke_velocity: np.ndarray = quantity("m/s", "valve table rows", record=False)
+    current: np.ndarray = quantity("A", "valve table columns", record=False)
+    valve_force: np.ndarray = quantity("N", "valve force, velocity x current", record=False)
+    gas_table_error: float = quantity("N", "largest gas interpolation error on the check grid")
+    gas_table_bound: float = quantity("N", "the bound the gas table was sized for")
+    valve_table_error: float = quantity("N", "largest valve interpolation error on the check grid")
+    valve_table_bound: float = quantity("N", "the bound the valve table was sized for")
 
-    def to_record(self) -> dict:
-        return {
-            "stroke_points [-]": int(self.stroke.size),
-            "stroke_velocity_points [-]": int(self.stroke_velocity.size),
-            "current_points [-]": int(self.current.size),
-            "gas_table_error [N]": self.gas_error,
-            "gas_table_bound [N]": self.gas_bound,
-            "valve_table_error [N]": self.valve_error,
-            "valve_table_bound [N]": self.valve_bound,
-        }
+    @derived("-", "gas table breakpoints")
+    def stroke_points(self) -> int:
+        return int(self.stroke.size)
+
+    @derived("-", "valve table rows")
+    def stroke_velocity_points(self) -> int:
+        return int(self.stroke_velocity.size)
+
+    @derived("-", "valve table columns")
+    def current_points(self) -> int:
+        return int(self.current.size)
 
 
 #: Check points per table interval and axis (the quarter points and the breakpoints).
@@ -204,10 +208,10 @@ def gear_tables(design, rig, max_velocity=4.0, tolerance=DEFAULT_TOLERANCE) -> G
         stroke_velocity=v,
         current=i,
         valve_force=valve(v[:, None], i[None, :]),
-        gas_error=gas_error,
-        valve_error=valve_error,
-        gas_bound=gas_bound,
-        valve_bound=valve_bound,
+        gas_table_error=gas_error,
+        valve_table_error=valve_error,
+        gas_table_bound=gas_bound,
+        valve_table_bound=valve_bound,
     )
 
 
@@ -253,18 +257,17 @@ def gear_xml(
     lim_ft = rig.stroke_limit / FOOT
     k_stop = rig.stop_stiffness * FOOT / POUND_FORCE  # lbf/ft
     c_stop = rig.stop_damping * FOOT**2 / POUND_FORCE  # Hunt-Crossley lambda, lbf s/ft^2
-    rec = t.to_record()
     x, y, z = (c / 0.0254 for c in location)
     return (
         f"""<?xml version="1.0"?>
 <!-- mrshock JSBSim gear unit: design {design.name!r} on rig {rig.name!r}.
      Strut force [lbf] = gas table(stroke) + valve table(stroke velocity, current) + end stop.
-     Current [A]: property {current_property}; tables: {rec["stroke_points [-]"]} strokes
-     0 to {t.stroke[-1]:g} m, {rec["stroke_velocity_points [-]"]} stroke velocities
+     Current [A]: property {current_property}; tables: {t.stroke_points} strokes
+     0 to {t.stroke[-1]:g} m, {t.stroke_velocity_points} stroke velocities
      +-{t.stroke_velocity[-1]:g} m/s,
-     {rec["current_points [-]"]} currents {t.current[0]:g} to {t.current[-1]:g} A (held constant beyond).
-     Largest interpolation error: gas {t.gas_error:.3g} N (bound {t.gas_bound:.3g} N),
-     valve {t.valve_error:.3g} N (bound {t.valve_bound:.3g} N). No tire, no unsprung mass. -->
+     {t.current_points} currents {t.current[0]:g} to {t.current[-1]:g} A (held constant beyond).
+     Largest interpolation error: gas {t.gas_table_error:.3g} N (bound {t.gas_table_bound:.3g} N),
+     valve {t.valve_table_error:.3g} N (bound {t.valve_table_bound:.3g} N). No tire, no unsprung mass. -->
 <ground_reactions>
   <property value="0">{current_property}</property>
   <contact type="BOGEY" name="{name}">

@@ -11,7 +11,7 @@ the FEM (docs/magnetic_circuit.md).
 
 >>> from mrshock.magnetics import field_curve            # doctest: +SKIP
 >>> res = field_curve(design, [0.5, 1.0, 1.5])            # doctest: +SKIP
->>> design2 = res.updated_design(design)  # uses the new H(I)  # doctest: +SKIP
+>>> design2 = design.updated(res.design_changes())  # uses the new H(I)  # doctest: +SKIP
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ import math
 import sys
 import time
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from ..coil import coil_resistance
 from ..curves import PolynomialCurve, validate_curve
 from ..errors import InputError, RangeError
 from ..inputs import finite_array
+from ..results import Result, derived, quantity
 from .layout import MagneticsSettings, ValveLayout, parse_settings, valve_layout
 from .materials import MAGNETIC_MATERIALS, BHCurve, mr_fluid
 
@@ -160,11 +161,14 @@ def fit_field_curve(currents, mean_field, degree: int = 3) -> PolynomialCurve:
     return curve
 
 
-@dataclass
-class FieldCurveResult:
+@dataclass(frozen=True)
+class FieldCurveResult(Result):
     """The field curve of a valve and what came with it, SI throughout.
 
-    Arrays are indexed by current (``n``) and pole (``k``).
+    Arrays are indexed by current (``n``) and pole (``k``). Units and meanings are in the field
+    metadata; :meth:`~mrshock.results.Result.to_record` gives them with the units in the keys
+    (without the layout and the flux-density maps), :meth:`table` the command line's table,
+    :meth:`design_changes` the fitted field curve for ``design.updated``.
 
     Attributes
     ----------
@@ -184,26 +188,36 @@ class FieldCurveResult:
     maps : list per current of (r [m], z [m], |B| [T] of shape (len(z), len(r))).
     """
 
-    currents: np.ndarray
-    mean_field: np.ndarray
-    pole_field: np.ndarray
-    pole_flux_density: np.ndarray
-    steel_max_flux_density: dict
-    saturated_fraction: dict
-    energy: np.ndarray
-    inductance: np.ndarray
-    flux_linkage: np.ndarray
-    resistance: float
-    fit: PolynomialCurve | None
-    fit_max_error: float
-    knee: float
-    layout: ValveLayout
-    mesh_elements: int
-    dofs: int
-    newton_steps: list = field(default_factory=list)
-    solve_seconds: float = 0.0
-    warnings: list = field(default_factory=list)
-    maps: list = field(default_factory=list)
+    currents: np.ndarray = quantity("A", "coil current I")
+    mean_field: np.ndarray = quantity("A/m", "mean |H| over all pole gap regions (H-bar)")
+    pole_field: np.ndarray = quantity("A/m", "mean |H| over each pole's gap region")
+    pole_flux_density: np.ndarray = quantity("T", "mean |B| over each pole's gap region")
+    steel_max_flux_density: dict = quantity("T", "region -> largest element-mean |B|")
+    saturated_fraction: dict = quantity("-", "region -> volume fraction above the knee")
+    energy: np.ndarray = quantity("J", "stored magnetic energy")
+    inductance: np.ndarray = quantity("H", "L = 2 W / I^2 of the coils in series")
+    flux_linkage: np.ndarray = quantity("Wb", "Psi of the coils in series")
+    resistance: float = quantity("ohm", "coil resistance, series, 20 degC")
+    fit: PolynomialCurve | None = quantity(None, "cubic fit of Eq 36's form", record=False)
+    fit_max_error: float = quantity("A/m", "largest |fit - computed|")
+    knee: float = quantity("T", "saturation knee of the core steel")
+    layout: ValveLayout = quantity(None, "the valve drawn", record=False)
+    mesh_elements: int = quantity(None, "mesh elements")
+    dofs: int = quantity(None, "degrees of freedom")
+    newton_steps: list = quantity(None, "Newton steps per current", default_factory=list)
+    solve_seconds: float = quantity("s", "wall time of the solves", 0.0)
+    warnings: list = quantity(None, "saturation warnings", default_factory=list)
+    maps: list = quantity(
+        None, "per current (r [m], z [m], |B| [T])", record=False, default_factory=list
+    )
+
+    @derived("A/m", "coefficients of the fit, ascending powers of I in A (None: no fit)")
+    def fit_coefficients(self) -> list | None:
+        """The fit's H(I) coefficients in A/m per A^k, ascending (None without a fit)."""
+        if self.fit is None:
+            return None
+        f = self.fit
+        return [c * f.y_scale / f.x_scale**k for k, c in enumerate(f.coefficients)]
 
     @property
     def time_constant(self) -> np.ndarray:
@@ -215,18 +229,20 @@ class FieldCurveResult:
         """Range of the fit [A]."""
         return self.fit.x_range
 
-    def updated_design(self, design):
-        """``design`` with its field curve replaced by this fit (for the core model)."""
+    def design_changes(self) -> dict:
+        """``{"field": the fitted curve}`` for ``design.updated`` (the core model then uses the
+        FEM's H(I)); RangeError when there was no fit (fewer than three non-zero currents)."""
         if self.fit is None:
             raise RangeError(
                 "currents",
                 list(map(float, self.currents)),
                 "at least three non-zero currents to fit a field curve",
             )
-        return design.updated({"field": self.fit})
+        return {"field": self.fit}
 
     def table(self) -> dict:
-        """Columns with units in their names, one row per current (for CSV/JSON/printing)."""
+        """The ``field`` command's table: columns in display units (kA/m, %, ms; the unit in
+        each name), one row per current, from the SI fields."""
         cols = {"current [A]": self.currents, "mean H [kA/m]": self.mean_field / 1e3}
         for j in range(self.pole_field.shape[1]):
             cols[f"H pole {j + 1} [kA/m]"] = self.pole_field[:, j] / 1e3

@@ -34,7 +34,7 @@ def verified_design(design, method="fem", mesh_scale=None, cfd_options=None):
         settings = settings.updated(mesh_scale=float(mesh_scale))
     top = design.current_range[1]
     res = field_curve(design, [f * top for f in FEM_CURRENT_FRACTIONS], settings, map_step=0)
-    out = res.updated_design(design)
+    out = design.updated(res.design_changes())
     notes = {
         "fem_field_at_top [kA/m]": float(res.mean_field[-1]) / 1e3,
         "model_field_at_top [kA/m]": float(np.ravel(design.field_strength(top))[0]) / 1e3,
