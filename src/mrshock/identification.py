@@ -548,7 +548,7 @@ def residual_test(r: np.ndarray, block: np.ndarray) -> dict:
     return {
         "lag1_autocorrelation [-]": rho,
         "runs": runs,
-        "runs_expected": mean,
+        "runs_expected [-]": mean,
         "runs_z [-]": z,
         "structured": bool(z < -3.0),
     }
