@@ -58,9 +58,14 @@ def record_key(f) -> str:
     return _key(f.name, f.metadata.get("unit"))
 
 
+_PLAIN = frozenset((float, int, str, bool, type(None)))
+
+
 def plain(value):
     """``value`` ready for JSON: a :class:`Result` as its record, arrays and tuples as lists,
     mappings with string keys, numpy scalars as Python numbers, paths as text."""
+    if type(value) in _PLAIN:
+        return value
     if isinstance(value, Result):
         return value.to_record()
     if isinstance(value, np.ndarray):
@@ -98,11 +103,17 @@ class Result:
 
 
 def _derived(cls) -> dict:
-    """{name: derived property} of a class and its bases, base first."""
-    out = {}
-    for klass in reversed(cls.__mro__):
-        out.update({k: v for k, v in vars(klass).items() if isinstance(v, _Derived)})
+    """{name: derived property} of a class and its bases, base first (built once per class)."""
+    out = _DERIVED.get(cls)
+    if out is None:
+        out = {}
+        for klass in reversed(cls.__mro__):
+            out.update({k: v for k, v in vars(klass).items() if isinstance(v, _Derived)})
+        _DERIVED[cls] = out
     return out
+
+
+_DERIVED: dict = {}
 
 
 def design_changes(*results) -> dict:
