@@ -288,11 +288,15 @@ def field_path(attr: str) -> str:
     return f.path if f is not None else f"rig.{attr}"
 
 
+def field_unit(attr: str) -> str:
+    """The SI unit of a :class:`Rig` attribute (``"gas_volume"`` -> ``"m^3"``; ``""``: none)."""
+    f = schema.field_named(Rig, attr)
+    return SI_UNITS[f.spec.dimension] if f is not None else ""
+
+
 def rig_value_text(rig, attr) -> str:
     """A rig value as text with its SI unit (``"0.00045 m^3"``)."""
-    f = schema.field_named(Rig, attr)
-    unit = SI_UNITS[f.spec.dimension] if f is not None else ""
-    return f"{getattr(rig, attr):g} {unit}".strip()
+    return f"{getattr(rig, attr):g} {field_unit(attr)}".strip()
 
 
 def gas_pressure(design, rig: Rig, stroke):
