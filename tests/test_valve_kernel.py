@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import mrshock
+from _valve_frozen import valve_point_frozen
 from conftest import designs
 from mrshock import valve
 from mrshock.hydraulics import flow_rate_eq5, valve_constants
@@ -86,6 +87,26 @@ def test_kernel_numpy_and_float_loop_agree(d, losses, seed):
         assert mrshock.pressure_drop(d, float(v[j]), 0.3, losses) == pytest.approx(
             dp_ref[1, j], rel=1e-12, abs=0.0
         )
+
+
+@SETTINGS
+@given(designs(), LOSSES, st.integers(0, 2**31))
+def test_kernel_equals_the_frozen_old_kernel(d, losses, seed):
+    """Issue 14: the faster kernel keeps today's numbers to 1e-9 (it is built to differ by at most
+    a rounding or two: one division shared by Eq 14 and Eq 24, tau_y / t_o grouped in Eq 13)."""
+    v = _velocities(300, seed)
+    currents = np.array([0.0, 0.3, 1.5])
+    k = valve_constants(d, losses)
+    tau = d.yield_stress_at_current(currents)
+    old = np.array([[valve_point_frozen(float(x), float(t), k) for x in v] for t in tau])
+    dp, qo = (
+        mrshock.pressure_drop(d, v, currents[:, None], losses),
+        mrshock.flow_split(d, v, currents[:, None], losses)[0],
+    )
+    np.testing.assert_allclose(dp, old[..., 0], rtol=1e-9, atol=0)
+    np.testing.assert_allclose(qo, old[..., 1], rtol=1e-9, atol=0)
+    new = np.array([[valve_point(float(x), float(t), k) for x in v] for t in tau])
+    np.testing.assert_allclose(new, old, rtol=1e-9, atol=0)
 
 
 @pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])

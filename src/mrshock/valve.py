@@ -96,8 +96,19 @@ def yang_c_eq14(viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_st
     >>> print(yang_c_eq14(0.290, 0.0, 43.75e-3, 2.450e-3, 166.3))
     2.07
     """
+    numerator, denominator = yang_c_fraction(
+        viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_stress
+    )
+    return 2.07 + numerator / denominator
+
+
+@jitable
+def yang_c_fraction(viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_stress):
+    """Numerator and denominator [Pa m^3] of the fraction in Eq 14 (:func:`yang_c_eq14`):
+    (12 mu |Q_o|, 12 mu |Q_o| + 0.4 pi D_o t_o^2 tau_y). :func:`valve_point` divides them in one
+    division shared with Eq 24."""
     visc = 12.0 * viscosity * abs(orifice_flow)
-    return 2.07 + visc / (visc + 0.4 * math.pi * orifice_diameter * orifice_gap**2 * yield_stress)
+    return visc, visc + 0.4 * math.pi * orifice_diameter * orifice_gap**2 * yield_stress
 
 
 @jitable
@@ -152,8 +163,10 @@ def yield_pressure_drop_eq13(
     >>> print(abs(force / 2.095e3 - 1) < 0.03)
     True
     """
+    # tau_y / t_o sum L_p grouped apart from c: one value per row of a kernel (not a division per
+    # point), and the same to the last bit or two
     return (
-        c * yield_stress / orifice_gap * pole_length_sum
+        c * (yield_stress / orifice_gap * pole_length_sum)
         + YIELD_COEFFICIENT * initial_yield_stress / orifice_gap * (valve_length - pole_length_sum)
     ) * direction
 
@@ -487,10 +500,21 @@ def orifice_flow_rebound_eq24(C1, C3, C4, C5, flow_rate, yield_difference):
     >>> print(abs(-qo / 1.886e-3 - 1) < 0.02, abs(-qb / 1.508e-3 - 1) < 0.02)
     True True
     """
+    numerator, denominator = orifice_flow_rebound_fraction(
+        C1, C3, C4, C5, flow_rate, yield_difference
+    )
+    return numerator / denominator
+
+
+@jitable
+def orifice_flow_rebound_fraction(C1, C3, C4, C5, flow_rate, yield_difference):
+    """Numerator [Pa] and denominator [Pa s/m^3] of Eq 24's stable form
+    (:func:`orifice_flow_rebound_eq24`): (-2 C, B + sqrt(B^2 - 4 A C)). :func:`valve_point`
+    divides them in one division shared with Eq 14."""
     a = C5 - C3
     b = C1 + C4 - 2.0 * C5 * flow_rate
     c = -(C4 * flow_rate - C5 * flow_rate * flow_rate + yield_difference)
-    return -2.0 * c / (b + sqrt(maximum(b * b - 4.0 * a * c, 0.0)))
+    return -2.0 * c, b + sqrt(maximum(b * b - 4.0 * a * c, 0.0))
 
 
 @jitable
@@ -662,17 +686,21 @@ def valve_point(stroke_velocity, yield_stress, k):
     compression = q > 0.0
     q_c = select(compression, q, 1.0)
     q_r = select(compression, -1.0, q)
-    c = yang_c_eq14(k.mu, q_c, k.D_o, k.t_o, yield_stress)
-    dp_c = compression_pressure_drop_eq15(
-        k.C1, k.C2, q_c, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
-    )
     d = orifice_yield_drop(yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L) - bypass_yield_drop(
         k.tau0, k.t_b, k.L
     )
+    # one division for both cases: Eq 14's fraction where compression, Eq 24 where rebound
+    # (Eq 28 if C3 = C5 = 0); the operands are chosen first, so each is the number it was
+    n14, d14 = yang_c_fraction(k.mu, q_c, k.D_o, k.t_o, yield_stress)
+    n24, d24 = orifice_flow_rebound_fraction(k.C1, k.C3, k.C4, k.C5, q_r, d)
+    ratio = select(compression, n14, n24) / select(compression, d14, d24)
+    c = 2.07 + ratio  # Eq 14
+    dp_c = compression_pressure_drop_eq15(
+        k.C1, k.C2, q_c, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
+    )
     orifice_blocked = k.C4 * q_r - k.C5 * q_r * q_r + d >= 0.0
     bypass_blocked = k.C1 * q_r - k.C3 * q_r * q_r - d >= 0.0
-    qo = orifice_flow_rebound_eq24(k.C1, k.C3, k.C4, k.C5, q_r, d)  # Eq 28 if C3 = C5 = 0
-    qo = minimum(maximum(qo, q_r), 0.0)  # round-off only: the root lies in [Q, 0]
+    qo = minimum(maximum(ratio, q_r), 0.0)  # Eq 24; round-off only: the root lies in [Q, 0]
     qo = select(orifice_blocked, 0.0, select(bypass_blocked, q_r, qo))
     # Eq 19 on the orifice where it carries more than half the flow (always where the bypass is
     # blocked, Q_o = Q): the same value as Eq 25, as Eq 19 = Eq 21 at the root, without the
@@ -700,9 +728,9 @@ ABS_MASK = 0x7FFFFFFFFFFFFFFF
 def largest_magnitude(values, start, stop):
     """max |values[start:stop]| as a float (inf or NaN if one is not finite), by an integer max
     over the bit patterns (:data:`ABS_MASK`), which vectorises where a float max would not."""
-    bits = values.view(np.int64)
+    bits = values[start:stop].view(np.int64)
     top = np.zeros(1, np.int64)
-    for j in range(start, stop):
+    for j in range(bits.size):  # from 0: numba knows j >= 0 and loads without a gather
         b = bits[j] & ABS_MASK
         top[0] = b if b > top[0] else top[0]
     return top.view(np.float64)[0]
@@ -715,26 +743,34 @@ def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
 
     ``yield_stress`` has one entry (for the whole row) or one per point. Each case is its own
     branch-free loop, so that it vectorises; ``scale`` = 1 or the area of Eq 3 multiplies exactly
-    as :func:`damping_force_eq3` does.
+    as :func:`damping_force_eq3` does. The loops run over slices from index 0, so that numba knows
+    every index is non-negative: from ``start`` it would wrap negative indices, and the vectorised
+    loop would gather its loads and scatter its stores (half the speed).
     """
     tau = yield_stress[0]
     per_point = yield_stress.size > 1
+    v = velocity[start:stop]
+    o = out[start:stop]
     if flow and per_point:
-        for j in range(start, stop):
-            qo = valve_point(velocity[j], yield_stress[j], k)[1]
-            out[j] = qo
-            bypass[j] = flow_rate_eq5(k.D1, velocity[j]) - qo
+        y = yield_stress[start:stop]
+        b = bypass[start:stop]
+        for j in range(v.size):
+            qo = valve_point(v[j], y[j], k)[1]
+            o[j] = qo
+            b[j] = flow_rate_eq5(k.D1, v[j]) - qo
     elif flow:
-        for j in range(start, stop):
-            qo = valve_point(velocity[j], tau, k)[1]
-            out[j] = qo
-            bypass[j] = flow_rate_eq5(k.D1, velocity[j]) - qo
+        b = bypass[start:stop]
+        for j in range(v.size):
+            qo = valve_point(v[j], tau, k)[1]
+            o[j] = qo
+            b[j] = flow_rate_eq5(k.D1, v[j]) - qo
     elif per_point:
-        for j in range(start, stop):
-            out[j] = scale * valve_point(velocity[j], yield_stress[j], k)[0]
+        y = yield_stress[start:stop]
+        for j in range(v.size):
+            o[j] = scale * valve_point(v[j], y[j], k)[0]
     else:
-        for j in range(start, stop):
-            out[j] = scale * valve_point(velocity[j], tau, k)[0]
+        for j in range(v.size):
+            o[j] = scale * valve_point(v[j], tau, k)[0]
 
 
 def valve_rows(
