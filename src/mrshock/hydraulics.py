@@ -441,14 +441,19 @@ def friction_factor_reynolds(design) -> float:
     )
 
 
-def loss_coefficients(design) -> dict[str, float]:
-    """C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4 [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6]."""
+def loss_coefficients(design, viscosity=None) -> dict[str, float]:
+    """C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4 [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6].
+
+    ``viscosity`` [Pa s] (float or ndarray), if given, replaces the fluid's plastic viscosity in
+    C1 and C4 (a viscosity that varies with the field); they are then arrays of its shape.
+    """
     design = as_design(design)
     g, f, k = design.geometry, design.fluid, design.losses
+    mu = f.plastic_viscosity if viscosity is None else viscosity
     return {
         "C1": major_loss_coefficient_eq10(
             friction_factor_reynolds(design),
-            f.plastic_viscosity,
+            mu,
             g.valve_length,
             g.orifice_diameter,
             g.orifice_gap,
@@ -460,7 +465,7 @@ def loss_coefficients(design) -> dict[str, float]:
             k.orifice_rebound, f.density, g.orifice_diameter, g.orifice_gap
         ),
         "C4": bypass_major_loss_coefficient_eq22(
-            f.plastic_viscosity,
+            mu,
             g.valve_length,
             g.bypass_diameter,
             g.bypass_gap,
@@ -513,6 +518,24 @@ def valve_constants(design, losses: str = "total") -> ValveConstants:
         **c,
     )
     return ValveConstants(**{name: float(value) for name, value in values.items()})
+
+
+def valve_constants_rows(design, losses, viscosity) -> np.ndarray:
+    """The kernel's constants (:class:`ValveConstants` in field order, last axis) at each plastic
+    viscosity mu [Pa s] of ``viscosity`` (float or ndarray): shape ``viscosity.shape + (13,)``.
+
+    For a viscosity that varies with the current (one row of constants per current): mu enters
+    C1 (Eq 10), C4 (Eq 22) and Yang's c (Eq 14); the rest is :func:`valve_constants`'.
+    """
+    mu = np.asarray(viscosity, dtype=float)
+    c = loss_coefficients(design, mu)
+    rows = np.empty((*mu.shape, len(ValveConstants._fields)))
+    rows[...] = np.array(valve_constants(design, losses))
+    fields = ValveConstants._fields
+    rows[..., fields.index("mu")] = mu
+    rows[..., fields.index("C1")] = c["C1"]
+    rows[..., fields.index("C4")] = c["C4"]
+    return rows
 
 
 def reynolds_number(design, stroke_velocity):

@@ -27,13 +27,15 @@ import numpy as np
 from ._cache import by_identity
 from ._jit import compile_kernel, free_cores, is_compiled, jitable, maximum, minimum, select, sqrt
 from .design import Design, as_design
-from .errors import ModelRangeWarning
+from .errors import InputError, ModelRangeWarning
 from .hydraulics import (
     LAMINAR_REYNOLDS_LIMIT,
+    ValveConstants,
     flow_rate_eq5,
     reynolds_number_eq6,
     valve_constants,
     valve_constants_from_array,
+    valve_constants_rows,
 )
 from .inputs import (
     LOSS_MODELS,
@@ -789,11 +791,11 @@ def valve_rows(
     """Kernel (compiled by numba with ``error_model="numpy"``, ``nogil``): :func:`valve_row` over
     rows ``row_start:row_stop`` of ``out`` (R, n), columns ``start:stop``.
 
-    ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` the
-    :class:`~mrshock.hydraulics.ValveConstants` as an array; ``bypass`` (R, n) if ``flow``, else
-    unused. Returns the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
+    ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` (1 or R,
+    13) the :class:`~mrshock.hydraulics.ValveConstants` of each row as an array (one row for the
+    whole call, or one per row where they vary with the current); ``bypass`` (R, n) if ``flow``,
+    else unused. Returns the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
     """
-    k = valve_constants_from_array(constants)
     speed = 0.0
     for r in range(row_start, row_stop):
         velocity = stroke_velocity[min(r, stroke_velocity.shape[0] - 1)]
@@ -803,7 +805,7 @@ def valve_rows(
         valve_row(
             velocity,
             yield_stress[min(r, yield_stress.shape[0] - 1)],
-            k,
+            valve_constants_from_array(constants[min(r, constants.shape[0] - 1)]),
             scale,
             flow,
             out[r],
@@ -812,6 +814,16 @@ def valve_rows(
             stop,
         )
     return speed
+
+
+def valve_points(stroke_velocity, yield_stress, constants, scale, flow, out, bypass):
+    """Kernel: :func:`valve_row` over one 1-D row (the small calls: fewer arguments to type and no
+    reshaping). ``yield_stress`` has 1 or n entries, ``constants`` is one row. Returns the largest
+    |s_dot| [m/s]."""
+    n = stroke_velocity.size
+    k = valve_constants_from_array(constants)
+    valve_row(stroke_velocity, yield_stress, k, scale, flow, out, bypass, 0, n)
+    return largest_magnitude(stroke_velocity, 0, n)
 
 
 def valve_scalar(stroke_velocity, yield_stress, constants):
@@ -834,6 +846,7 @@ PARALLEL_MIN_POINTS = 200_000
 
 _numpy_seconds = [0.0]
 _NO_BYPASS = np.empty((1, 1))  # the kernel's ``bypass`` when it writes none
+_NO_BYPASS_1D = _NO_BYPASS[0]
 
 
 @functools.cache
@@ -855,15 +868,32 @@ class _Valve:
     def __init__(self, design):
         # parts of the design only, never the design: the cache entry must die with it
         self.field, self.fluid = design.field, design.fluid
+        self.ref = weakref.ref(design)
         # a field from the geometry (circuit, fem) is evaluated on the design itself
-        self.design = None if hasattr(design.field, "evaluate_float") else weakref.ref(design)
+        self.design = None if hasattr(design.field, "evaluate_float") else self.ref
         self.constants = {m: valve_constants(design, m) for m in LOSS_MODELS}
         self.arrays = {m: np.array(k, dtype=float) for m, k in self.constants.items()}
+        #: Hook for a plastic viscosity that varies with the field: a function of the current
+        #: I [A] (float or ndarray) giving mu [Pa s] of the same shape, or None for the fluid's
+        #: constant mu. When set, the constants (C1, C4 and Eq 14's mu) follow each current: one
+        #: row of constants per row of currents in the kernel.
+        self.viscosity_at_current = None
         curve = design.fluid.yield_stress_curve
         self.tau_base = curve.evaluate_float(float(curve.x_range[0]), "field at the poles")
         g, f = design.geometry, design.fluid
         self.reynolds = (g.strut_inner_diameter, f.density, f.plastic_viscosity, g.orifice_diameter)
-        self.last = (math.nan, math.nan)
+        # the orifice Reynolds number is proportional to the speed: below this speed it is laminar
+        # whatever the rounding (warn_if_turbulent decides above it)
+        re_per_speed = abs(
+            reynolds_number_eq6(
+                f.density,
+                f.plastic_viscosity,
+                flow_rate_eq5(g.strut_inner_diameter, 1.0),
+                g.orifice_diameter,
+            )
+        )
+        self.laminar_speed = LAMINAR_REYNOLDS_LIMIT / re_per_speed * (1.0 - 1e-9)
+        self.last = (math.nan, math.nan, None, None)
 
     def yield_stress(self, current: float) -> float:
         """tau_y [Pa] at one float current [A]: :meth:`Design.yield_stress_at_current` by float
@@ -872,20 +902,36 @@ class _Valve:
             return self.last[1]
         if self.design is not None:
             tau = float(self.design().yield_stress_at_current(current))
-            self.last = (current, tau)
-            return tau
-        h = self.field.evaluate_float(current, "current")
-        tau = (
-            self.fluid.initial_yield_stress
-            + self.fluid.yield_stress_curve.evaluate_float(abs(h), "field at the poles")
-            - self.tau_base
-        )
-        self.last = (current, tau)
+        else:
+            h = self.field.evaluate_float(current, "current")
+            tau = (
+                self.fluid.initial_yield_stress
+                + self.fluid.yield_stress_curve.evaluate_float(abs(h), "field at the poles")
+                - self.tau_base
+            )
+        row = np.full(1, tau)
+        self.last = (current, tau, row, row.reshape(()))
         return tau
+
+    def yield_stress_arrays(self, current: float) -> tuple:
+        """tau_y [Pa] at one float current [A] as a 1-entry and a 0-d array (kept with the last
+        current, so that a repeated call allocates nothing)."""
+        self.yield_stress(current)
+        return self.last[2:]
+
+    def constants_rows(self, losses: str, current):
+        """The kernel's constants at ``current`` [A] (float or ndarray): the design's one row
+        (13,) without a viscosity hook, else one row per current (``current.shape + (13,)``)."""
+        if self.viscosity_at_current is None:
+            return self.arrays[losses]
+        mu = self.viscosity_at_current(current)
+        return valve_constants_rows(self.ref(), losses, mu)
 
     def warn_if_turbulent(self, speed: float):
         """ModelRangeWarning if the orifice Reynolds number at stroke speed |s_dot| [m/s] (all
         flow through the orifice, Eq 5, 6) exceeds the laminar limit."""
+        if not speed > self.laminar_speed:
+            return
         d1, rho, mu, d_o = self.reynolds
         re = abs(reynolds_number_eq6(rho, mu, flow_rate_eq5(d1, speed), d_o))
         if re > LAMINAR_REYNOLDS_LIMIT:
@@ -924,28 +970,67 @@ def _rows(a, shape, full_rows: bool):
     return np.ascontiguousarray(b).reshape(-1, b.shape[-1])
 
 
-def _run_kernel(v, tau, constants, scale, flow, shape):
-    """``valve_rows`` over ``shape``, split over the free cores for large calls:
-    (out, bypass or None, max |s_dot|)."""
+def _outputs(out, shape, flow):
+    """The kernel's output arrays (out, bypass) of ``shape``: new ones, or the caller's ``out``
+    (an array, or a pair for ``flow``) once checked (InputError naming ``out``)."""
+    if out is None:
+        return np.empty(shape), np.empty(shape) if flow else None
+    given = tuple(out) if flow and isinstance(out, (tuple, list)) else (out,)
+    for a in given:
+        if not (
+            type(a) is np.ndarray
+            and a.dtype == np.float64
+            and a.shape == shape
+            and a.flags.c_contiguous
+            and a.flags.writeable
+        ):
+            raise InputError(
+                "out",
+                f"{type(a).__name__} {getattr(a, 'dtype', '')}{list(getattr(a, 'shape', ()))}",
+                f"a writeable C-contiguous float64 array of shape {list(shape)}"
+                + (" (a pair of them: Q_o, Q_b)" if flow else ""),
+            )
+    if len(given) != (2 if flow else 1):
+        raise InputError("out", f"{len(given)} arrays", "a pair of arrays (Q_o, Q_b)")
+    return given if flow else (given[0], None)
+
+
+def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
+    """The compiled kernel over ``shape`` into ``out`` (and ``bypass`` if ``flow``), split over the
+    free cores for large calls; ``tau_row`` is ``tau`` as a 1-entry array if it has one entry, else
+    None; ``constants`` (13,) or (R, 13). Returns max |s_dot|."""
     n = shape[-1] if shape else 1
+    if len(shape) == 1 and v.ndim == 1 and tau_row is not None and constants.ndim == 1:
+        if n < PARALLEL_MIN_POINTS or free_cores() == 1:
+            kernel = _kernels(valve_points)
+            v = v if v.flags.c_contiguous else np.ascontiguousarray(v)
+            return kernel(
+                v,
+                tau_row,
+                constants,
+                scale,
+                flow,
+                out,
+                _NO_BYPASS_1D if bypass is None else bypass,
+            )
     rows = math.prod(shape[:-1]) if shape else 1
     vr = _rows(v, shape, full_rows=True)
     tr = _rows(tau, shape, full_rows=False)
-    out = np.empty((rows, n))
-    bypass = np.empty((rows, n)) if flow else _NO_BYPASS
+    kr = constants.reshape(-1, constants.shape[-1])
+    out = out.reshape(rows, n)
+    bypass = _NO_BYPASS if bypass is None else bypass.reshape(rows, n)
     kernel = _kernels(valve_rows)
     threads = free_cores() if out.size >= PARALLEL_MIN_POINTS else 1
     if threads == 1:
-        speed = kernel(vr, tr, constants, scale, flow, out, bypass, 0, rows, 0, n)
-        return out.reshape(shape), bypass.reshape(shape) if flow else None, speed
-    if n >= rows:  # split the columns, else the rows
+        return kernel(vr, tr, kr, scale, flow, out, bypass, 0, rows, 0, n)
+    if n >= rows and kr.shape[0] == 1:  # split the columns, else the rows
         parts = [(0, rows, n * p // threads, n * (p + 1) // threads) for p in range(threads)]
     else:
         parts = [(rows * p // threads, rows * (p + 1) // threads, 0, n) for p in range(threads)]
     tops = [0.0] * threads
 
     def run(p):
-        tops[p] = kernel(vr, tr, constants, scale, flow, out, bypass, *parts[p])
+        tops[p] = kernel(vr, tr, kr, scale, flow, out, bypass, *parts[p])
 
     workers = [threading.Thread(target=run, args=(p,)) for p in range(1, threads)]
     for w in workers:
@@ -953,21 +1038,22 @@ def _run_kernel(v, tau, constants, scale, flow, shape):
     run(0)
     for w in workers:
         w.join()
-    speed = max(tops, key=lambda x: x if x == x else math.inf)
-    return out.reshape(shape), bypass.reshape(shape) if flow else None, speed
+    return max(tops, key=lambda x: x if x == x else math.inf)
 
 
 #: What :func:`_evaluate` returns: P1 - P2 [Pa], F_d [N] (Eq 3), or (Q_o, Q_b) [m^3/s].
 PRESSURE, FORCE, SPLIT = "pressure", "force", "split"
 
 
-def _evaluate(design, stroke_velocity, current, losses, output):
-    """The valve's ``output`` (PRESSURE, FORCE or SPLIT) over stroke velocity and current."""
+def _evaluate(design, stroke_velocity, current, losses, output, out=None):
+    """The valve's ``output`` (PRESSURE, FORCE or SPLIT) over stroke velocity and current, into
+    ``out`` if given (see :func:`pressure_drop`)."""
     if type(design) is not Design:
         design = as_design(design)
     valve = _valve(design)
     k = valve.constants.get(losses) or valve.constants[loss_model(losses)]
-    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS:
+    hook = valve.viscosity_at_current
+    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS and out is None:
         v, i = float(stroke_velocity), float(current)
         if not (math.isfinite(v) and math.isfinite(i)):
             finite_array(v, "stroke_velocity")
@@ -975,10 +1061,11 @@ def _evaluate(design, stroke_velocity, current, losses, output):
         if abs(v) > MAX_STROKE_VELOCITY:
             stroke_velocity_array(v)  # raises the InputError
         tau = valve.yield_stress(i)
+        row = valve.constants_rows(losses, i)
         if is_compiled(valve_scalar) or _use_kernel(1, 4e-6):
-            dp, qo = _kernels(valve_scalar)(v, tau, valve.arrays[losses])
+            dp, qo = _kernels(valve_scalar)(v, tau, row)
         else:
-            dp, qo = valve_point(v, tau, k)
+            dp, qo = valve_point(v, tau, k if hook is None else ValveConstants(*row.tolist()))
         valve.warn_if_turbulent(abs(v))
         if output == PRESSURE:
             return dp
@@ -989,44 +1076,64 @@ def _evaluate(design, stroke_velocity, current, losses, output):
         i = float(current)
         if not math.isfinite(i):
             finite_array(i, "current")
-        tau = np.asarray(valve.yield_stress(i))
+        tau_row, tau = valve.yield_stress_arrays(i)
     else:
-        tau = design.yield_stress_at_current(finite_array(current, "current"))
-    try:
-        v = np.asarray(stroke_velocity, dtype=float)
-    except (TypeError, ValueError):
-        v = finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
+        i = finite_array(current, "current")
+        tau = design.yield_stress_at_current(i)
+        tau_row = tau.reshape(1) if tau.size == 1 else None
+    if type(stroke_velocity) is np.ndarray and stroke_velocity.dtype == np.float64:
+        v = stroke_velocity
+    else:
+        try:
+            v = np.asarray(stroke_velocity, dtype=float)
+        except (TypeError, ValueError):
+            v = finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     shape = _shape(v, tau)
     size = v.size if shape == v.shape else math.prod(shape)
-    if _use_kernel(size):
+    flow = output == SPLIT
+    constants = valve.constants_rows(losses, i)
+    if constants.ndim > 1:
+        # one row of constants per row of currents; currents along the last axis need them per
+        # point, which the numpy path below takes
+        mu_rows = _rows(np.asarray(i, dtype=float), shape, full_rows=False)
+        constants = valve.constants_rows(losses, mu_rows[:, 0]) if mu_rows.shape[1] == 1 else None
+    if constants is not None and _use_kernel(size):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
-        out, bypass, speed = _run_kernel(
-            v, tau, valve.arrays[losses], scale, output == SPLIT, shape
-        )
+        result, bypass = _outputs(out, shape, flow)
+        speed = _run_kernel(v, tau, tau_row, constants, scale, flow, shape, result, bypass)
         if not math.isfinite(speed):
             finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     else:
         v = finite_array(stroke_velocity, "stroke_velocity")
-        dp, qo = valve_point(v, tau, k)
-        out = qo if output == SPLIT else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
-        out = np.broadcast_to(out, shape)
-        bypass = flow_rate_eq5(k.D1, v) - out if output == SPLIT else None
+        kc = (
+            k
+            if hook is None
+            else ValveConstants(*np.moveaxis(valve.constants_rows(losses, i), -1, 0))
+        )
+        dp, qo = valve_point(v, tau, kc)
+        value = qo if flow else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
+        result, bypass = _outputs(out, shape, flow)
+        np.copyto(result, np.broadcast_to(value, shape))
+        if flow:
+            np.copyto(bypass, flow_rate_eq5(k.D1, v) - result)
         speed = float(np.max(np.abs(v))) if size else 0.0
     if speed > MAX_STROKE_VELOCITY:
         stroke_velocity_array(v)  # raises the InputError
     if size:
         valve.warn_if_turbulent(speed)
-    return (_out(out), _out(bypass)) if output == SPLIT else _out(out)
+    if out is not None:
+        return out
+    return (_out(result), _out(bypass)) if flow else _out(result)
 
 
 _FLOATS = (float, int)
 
 
 def _out(a):
-    return float(a) if np.ndim(a) == 0 else a
+    return float(a) if a.ndim == 0 else a
 
 
-def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total"):
+def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
     """Pressure drop P1 - P2 [Pa] of the MR valve.
 
     Parameters
@@ -1041,11 +1148,15 @@ def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total"):
     losses : {"total", "major"}
         ``"total"``: major + minor + yield (Eq 31, the paper's model). ``"major"``: major + yield
         only (Eq 33, the conventional model).
+    out : ndarray, optional
+        Where to write the result [Pa]: a writeable C-contiguous float64 array of the broadcast
+        shape of velocity and current. Nothing is allocated then (repeated large calls need no
+        fresh memory, whose first touch costs about as much as the evaluation).
 
     Returns
     -------
     float or ndarray
-        P1 - P2 [Pa], with the sign of the velocity.
+        P1 - P2 [Pa], with the sign of the velocity (``out`` if given).
 
     Raises
     ------
@@ -1054,21 +1165,26 @@ def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total"):
     RangeError
         Current outside the field curve's range (never extrapolated).
     """
-    return _evaluate(design, stroke_velocity, current, losses, PRESSURE)
+    return _evaluate(design, stroke_velocity, current, losses, PRESSURE, out)
 
 
-def flow_split(design, stroke_velocity, current=0.0, losses: str = "total"):
+def flow_split(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
     """Orifice and bypass flow rates (Q_o, Q_b) [m^3/s]; Q_o + Q_b = Q (Eq 5).
 
     In compression all flow passes the orifice (Q_b = 0). In rebound they share the pressure drop
-    (Eq 24 / 28); Q_o = 0 when the orifice is blocked up (§2.4).
+    (Eq 24 / 28); Q_o = 0 when the orifice is blocked up (§2.4). Arguments as for
+    :func:`pressure_drop`; ``out``, if given, is a pair of arrays (Q_o, Q_b) to write into. One
+    evaluation (a velocity and a current) gives two numbers, so new output takes 16 bytes per
+    evaluation; with ``out`` none.
     """
-    return _evaluate(design, stroke_velocity, current, losses, SPLIT)
+    return _evaluate(design, stroke_velocity, current, losses, SPLIT, out)
 
 
-def damping_force(design, stroke_velocity, current=0.0, losses: str = "total"):
-    """Damping force F_d [N] = (pi/4) D_1^2 (P1 - P2) (Eq 3, 32 for "total", 34 for "major")."""
-    return _evaluate(design, stroke_velocity, current, losses, FORCE)
+def damping_force(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
+    """Damping force F_d [N] = (pi/4) D_1^2 (P1 - P2) (Eq 3, 32 for "total", 34 for "major").
+
+    Arguments as for :func:`pressure_drop` (``out`` receives F_d [N])."""
+    return _evaluate(design, stroke_velocity, current, losses, FORCE, out)
 
 
 def controllable_force(design, stroke_velocity, current, losses: str = "total"):
@@ -1100,8 +1216,6 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
         A negative stroke velocity (rebound has no such split in the paper).
     """
     design = as_design(design)
-    from .errors import InputError
-
     v = stroke_velocity_array(stroke_velocity)
     if np.any(v < 0):
         raise InputError(
