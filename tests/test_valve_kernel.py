@@ -220,3 +220,76 @@ def test_free_cores_is_a_core_count_and_obeys_the_cap(monkeypatch):
         assert 1 <= free_cores() <= cores
     monkeypatch.setenv("MRSHOCK_THREADS", "1")
     assert free_cores() == 1
+
+
+@pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])
+def test_out_arrays_get_the_same_numbers_and_nothing_is_allocated(kang, monkeypatch, kernel):
+    import tracemalloc
+
+    monkeypatch.setattr(valve, "_use_kernel", lambda points: kernel)
+    v = np.random.default_rng(5).uniform(-2.0, 2.5, 50_000)
+    grid = np.array([0.0, 0.7, 1.5])[:, None]
+    for fn in (mrshock.pressure_drop, mrshock.damping_force):
+        out = np.full((3, v.size), np.nan)
+        assert fn(kang, v, grid, out=out) is out
+        assert np.array_equal(out, fn(kang, v, grid))
+    pair = (np.empty((3, v.size)), np.empty((3, v.size)))
+    qo, qb = mrshock.flow_split(kang, v, grid, out=pair)
+    assert qo is pair[0] and qb is pair[1]
+    ref = mrshock.flow_split(kang, v, grid)
+    assert np.array_equal(qo, ref[0]) and np.array_equal(qb, ref[1])
+    if kernel:
+        out = np.empty((3, v.size))
+        mrshock.pressure_drop(kang, v, grid, out=out)
+        tracemalloc.start()
+        mrshock.pressure_drop(kang, v, grid, out=out)
+        mrshock.flow_split(kang, v, grid, out=pair)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert peak < 0.01 * out.nbytes, peak
+
+
+def test_bad_out_arrays_are_refused_by_name(kang):
+    v = np.linspace(-1.0, 1.0, 10)
+    for bad in (np.empty(9), np.empty(10, dtype=np.float32), np.empty(20)[::2], [0.0] * 10):
+        with pytest.raises(mrshock.errors.InputError, match="out"):
+            mrshock.pressure_drop(kang, v, 0.5, out=bad)
+    with pytest.raises(mrshock.errors.InputError, match="pair"):
+        mrshock.flow_split(kang, v, 0.5, out=np.empty(10))
+
+
+@pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])
+@pytest.mark.parametrize(
+    "v_shape, i_shape", [((), ()), ((40,), ()), ((40,), (3, 1)), ((3, 40), (3, 40)), ((40,), (40,))]
+)
+def test_constants_follow_a_viscosity_that_varies_with_the_current(
+    kang, monkeypatch, kernel, v_shape, i_shape
+):
+    """The hook for a field-dependent plastic viscosity: each current gets the constants of a
+    design with that viscosity (C1, C4 and Eq 14's mu), built independently by Design.updated."""
+    monkeypatch.setattr(valve, "_use_kernel", lambda points, *_: kernel)
+    compiled = valve.is_compiled
+    monkeypatch.setattr(valve, "is_compiled", lambda fn: kernel and compiled(fn))
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    assert d is not kang
+
+    def mu(current):
+        return 0.29 * (1.0 + 0.4 * np.asarray(current, dtype=float) ** 2)
+
+    valve._valve(d).viscosity_at_current = mu
+    rng = np.random.default_rng(6)
+    v = rng.uniform(-2.0, 2.5, v_shape) if v_shape else -0.9
+    i = rng.uniform(0.0, 1.5, i_shape) if i_shape else 1.1
+    vb, ib = np.broadcast_arrays(np.asarray(v, float), np.asarray(i, float))
+    ref_dp, ref_qo = [], []
+    for x, c in zip(vb.ravel().tolist(), ib.ravel().tolist()):
+        k = valve_constants(kang.updated({"fluid.plastic_viscosity": float(mu(c))}), "total")
+        dp, qo = valve_point(x, float(kang.yield_stress_at_current(c)), k)
+        ref_dp.append(dp)
+        ref_qo.append(qo)
+    got = mrshock.pressure_drop(d, v, i)
+    np.testing.assert_allclose(got, np.reshape(ref_dp, vb.shape), rtol=1e-12, atol=0)
+    qo = mrshock.flow_split(d, v, i)[0]
+    np.testing.assert_allclose(qo, np.reshape(ref_qo, vb.shape), rtol=1e-12, atol=0)
+    # and a constant viscosity is today's model
+    assert not np.allclose(got, mrshock.pressure_drop(kang, v, i), rtol=1e-6)
