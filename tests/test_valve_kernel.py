@@ -293,3 +293,27 @@ def test_constants_follow_a_viscosity_that_varies_with_the_current(
     np.testing.assert_allclose(qo, np.reshape(ref_qo, vb.shape), rtol=1e-12, atol=0)
     # and a constant viscosity is today's model
     assert not np.allclose(got, mrshock.pressure_drop(kang, v, i), rtol=1e-6)
+
+
+def test_kernel_cache_folder_is_set_per_function_not_for_the_process(kang):
+    """Issue 15 item 7: mrshock's kernels are cached in their hash-named folder through a locator
+    of their own; numba's CACHE_DIR and a user's own cached function are left where numba puts
+    them."""
+    import os
+
+    import numba
+    from numba.core.caching import FunctionCache
+
+    from mrshock import _jit
+
+    mrshock.pressure_drop(kang, np.zeros(valve.KERNEL_MIN_POINTS), 0.5)  # loads the kernel
+    assert numba.config.CACHE_DIR == os.environ.get("NUMBA_CACHE_DIR", "")
+    ours = FunctionCache(valve.valve_points)._impl._locator
+    assert ours.get_cache_path() == str(_jit._cache_dir(valve.valve_points))
+
+    def users_function(x):
+        return x
+
+    theirs = FunctionCache(users_function)._impl._locator
+    assert type(theirs) is not type(ours)
+    assert not theirs.get_cache_path().startswith(str(_jit._cache_dir(valve.valve_points).parent))

@@ -5,7 +5,10 @@ on floats and numpy arrays, and numba compiles them when a kernel calls them. :f
 such a function (no numba import); :func:`compile_kernel` imports numba on first use, registers the
 marked functions and compiles a kernel. numba's own cache would only notice edits to the kernel's
 file, not to the equations it calls, so the cache lives in a folder named by a hash of the source of
-every marked module: an edit anywhere gives a fresh compile, never a stale kernel.
+every marked module: an edit anywhere gives a fresh compile, never a stale kernel. A cache locator
+of its own points numba there for mrshock's kernels only; numba's ``CACHE_DIR`` (and so the cache
+of a user's own functions) is left alone. (A ``NUMBA_CACHE_LOCATOR_CLASSES`` setting replaces
+numba's locator list, and then mrshock's kernels are cached where that list says.)
 
 Case logic stays branchless with :func:`select`, :func:`maximum`, :func:`minimum` and :func:`sqrt`:
 on Python floats they are the plain ternary, ``max``, ``min`` and ``math.sqrt``; on arrays numpy's
@@ -16,6 +19,7 @@ machine has idle, for the callers that choose a thread count.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import inspect
 import math
@@ -120,6 +124,39 @@ def _register(numba_extending):
         fn._mrshock_registered = True
 
 
+#: The cache folder of each kernel compile_kernel caches, by the kernel's Python function.
+_CACHE_PATHS: dict = {}
+
+
+@functools.cache
+def _install_locator():
+    """Put mrshock's cache locator first in numba's list (once): it answers for the kernels in
+    :data:`_CACHE_PATHS` only, so numba's ``CACHE_DIR`` and every other function's cache stay as
+    the user has them."""
+    from numba.core import caching
+
+    class MrshockCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+        """numba's cache locator for mrshock's kernels: the folder of :func:`_cache_dir`."""
+
+        def __init__(self, py_func, py_file):
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            self._cache_path = _CACHE_PATHS[py_func]
+
+        def get_cache_path(self):
+            return self._cache_path
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if py_func not in _CACHE_PATHS:
+                return None
+            return super().from_function(py_func, py_file)
+
+    impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl  # named so before 0.62
+    impl._locator_classes.insert(0, MrshockCacheLocator)
+    return MrshockCacheLocator
+
+
 def is_compiled(kernel) -> bool:
     """Whether :func:`compile_kernel` has already compiled (or loaded) ``kernel`` in this process."""
     return (kernel.__module__, kernel.__qualname__) in _COMPILED
@@ -142,7 +179,8 @@ def compile_kernel(kernel, **options):
     try:
         cache_dir = _cache_dir(kernel)
         cache_dir.mkdir(parents=True, exist_ok=True)
-        numba.config.CACHE_DIR = str(cache_dir)
+        _CACHE_PATHS[kernel] = str(cache_dir)
+        _install_locator()
     except OSError:
         cache = False
     compiled = numba.njit(cache=cache, **options)(kernel)
