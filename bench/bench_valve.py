@@ -1,19 +1,28 @@
 """Benchmark of the valve model: throughput, memory, threads and small-call latency.
 
-Measured in one run, best of several, each against a baseline measured in the same run (issue 14):
+Measured in one run, best and median of several, each against baselines measured in the same run
+(issue 14):
 
 1. ``pressure_drop``, ``damping_force``, ``flow_split`` on 10^6 stroke velocities x 4 currents, both
-   loss models, on one thread (``MRSHOCK_THREADS=1``): evaluations/s against a per-point Python
-   loop over the same equations (tau_y(H(I)) of Eq 35, 36 and ``valve_point``, all on floats),
-   sorted and shuffled velocities, bytes allocated per evaluation. Aims: >= 3e8/s, >= 1000x,
-   <= 10 B.
-2. The same call on the free cores against one thread (a ratio > 1 only if a core is free).
-3. A scalar and a 10-point call against the plain-Python float evaluation of one point (tau_y by
+   loss models, on one thread (``MRSHOCK_THREADS=1``), into new arrays and into ``out=`` arrays:
+   evaluations/s against
+   - a per-point Python loop over the same equations (tau_y(H(I)) of Eq 35, 36 and
+     ``valve_point``, all on floats),
+   - the old kernel (tests/_valve_frozen.py: two divisions per point, indexed from ``start``),
+     compiled in this run and writing into ready arrays;
+   sorted and shuffled velocities; bytes allocated per evaluation. Aims: >= 3e8/s, >= 1000x the
+   loop, <= 10 B/eval.
+2. Memory: numpy writing the same output (8 B per evaluation) into new and into ready arrays, the
+   bound new output puts on any kernel (the first touch of fresh memory).
+3. The same call on the free cores against one thread (a ratio > 1 only if a core is free).
+4. A scalar and a 10-point call against the plain-Python float evaluation of one point (tau_y by
    float arithmetic and ``valve_point``, constants ready). Aims: <= 5 us, <= 3x.
-4. Accuracy: the kernel against the per-point loop, rtol 1e-12.
+5. Accuracy: the kernel against the per-point loop (rtol 1e-12) and against the old kernel.
 
 Single-thread times are the CPU time of the calling thread (steady on a shared machine); the
-thread comparison is wall time.
+thread comparison is wall time. The machine's load is printed before and after: run it when
+/proc/loadavg is low, or pinned to one core (``taskset -c 1``) to keep the other core's work
+away from the single-thread numbers.
 
 Run:  .venv/bin/python bench/bench_valve.py
 """
@@ -21,8 +30,11 @@ Run:  .venv/bin/python bench/bench_valve.py
 from __future__ import annotations
 
 import os
+import statistics
+import sys
 import time
 import tracemalloc
+from pathlib import Path
 
 import numpy as np
 
@@ -31,22 +43,25 @@ from mrshock import valve
 from mrshock._jit import free_cores
 from mrshock.hydraulics import valve_constants
 
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+from _valve_frozen import compile_frozen_kernel, valve_point_frozen
+
 N_VELOCITIES = 1_000_000
 CURRENTS = np.array([0.0, 0.5, 1.0, 1.5])
 LOOP_POINTS = 20_000
 REPEATS = 7
 
 
-def best_of(fn, repeats=REPEATS, number=1, clock=time.thread_time):
-    """Best time per call [s]; by default the CPU time of this thread, which on a shared machine
-    measures the work done rather than the waits for a core (single-thread timings only)."""
+def timings(fn, repeats=REPEATS, number=1, clock=time.thread_time):
+    """(best, median) time per call [s]; by default the CPU time of this thread, which on a shared
+    machine measures the work done rather than the waits for a core (single-thread timings)."""
     times = []
     for _ in range(repeats):
         t = clock()
         for _ in range(number):
             fn()
         times.append((clock() - t) / number)
-    return min(times)
+    return min(times), statistics.median(times)
 
 
 def one_thread(fn):
@@ -61,7 +76,21 @@ def one_thread(fn):
             os.environ["MRSHOCK_THREADS"] = old
 
 
+def allocated_per_eval(fn, n_evals):
+    tracemalloc.start()
+    one_thread(fn)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / n_evals
+
+
+def load():
+    with open("/proc/loadavg") as f:
+        return " ".join(f.read().split()[:3])
+
+
 def main():
+    print(f"load average {load()}; this process may run on cores {sorted(os.sched_getaffinity(0))}")
     design = mrshock.designs.kang2021()
     v = np.linspace(-1.5, 2.5, N_VELOCITIES)
     shuffled = np.random.default_rng(1).permutation(v)
@@ -69,13 +98,21 @@ def main():
     n_evals = v.size * CURRENTS.size
     mrshock.pressure_drop(design, v[:10], grid_i)  # load (or compile) the kernels
     mrshock.pressure_drop(design, v[: N_VELOCITIES // 20], grid_i)
+    mrshock.pressure_drop(design, v[:10], 0.5)
     mrshock.pressure_drop(design, 1.0, 0.5)
+    old_kernel = compile_frozen_kernel()
+    taus = {c: float(design.yield_stress_at_current(c)) for c in CURRENTS.tolist()}
+    ready = (np.empty((CURRENTS.size, v.size)), np.empty((CURRENTS.size, v.size)))
+
+    def old(losses, flow):
+        k = valve_constants(design, losses)
+        for r, c in enumerate(CURRENTS.tolist()):
+            old_kernel(v, taus[c], k, flow, ready[0][r], ready[1][r], 0, v.size)
 
     # baseline: a per-point Python loop of the same equations
     rng = np.random.default_rng(2)
     vs = rng.choice(v, LOOP_POINTS).tolist()
     cs = rng.choice(CURRENTS, LOOP_POINTS).tolist()
-    taus = {c: float(design.yield_stress_at_current(c)) for c in CURRENTS.tolist()}
     tau_float = valve._Valve(design).yield_stress  # Eq 35, 36 in float arithmetic
 
     def plain(vi, ci, k):
@@ -86,70 +123,97 @@ def main():
         for vi, ci in zip(vs, cs):
             plain(vi, ci, k)
 
-    rate_loop = {m: LOOP_POINTS / best_of(lambda m=m: loop(m), 3) for m in ("total", "major")}
+    rate_loop = {m: LOOP_POINTS / timings(lambda m=m: loop(m), 3)[0] for m in ("total", "major")}
     print(f"valve model, {N_VELOCITIES:.0e} velocities x {CURRENTS.size} currents, one thread")
     print(
         f"  per-point Python loop (baseline): total {rate_loop['total']:.3e}/s, "
         f"major {rate_loop['major']:.3e}/s"
     )
     print(
-        f"  {'function':<15}{'losses':<8}{'evals/s':>11}{'x loop':>9}{'shuffled':>11}{'B/eval':>8}"
+        f"  {'function':<15}{'losses':<7}{'output':<6}{'evals/s best':>13}{'median':>10}"
+        f"{'x loop':>8}{'x old':>7}{'shuffled':>10}{'B/eval':>7}"
     )
     for fn in (mrshock.pressure_drop, mrshock.damping_force, mrshock.flow_split):
+        flow = fn is mrshock.flow_split
         for losses in ("total", "major"):
-            t = one_thread(
-                lambda fn=fn, losses=losses: best_of(lambda: fn(design, v, grid_i, losses))
+            old_best = one_thread(
+                lambda losses=losses, flow=flow: timings(lambda: old(losses, flow))
             )
-            t_shuf = one_thread(
-                lambda fn=fn, losses=losses: best_of(
-                    lambda: fn(design, shuffled, grid_i, losses), 3
+            for into in ("new", "out="):
+                out = (ready if flow else ready[0]) if into == "out=" else None
+
+                def call(x=v, losses=losses, fn=fn, out=out):
+                    return fn(design, x, grid_i, losses, out=out)
+
+                best, median = one_thread(lambda call=call: timings(call))
+                shuffled_best = one_thread(lambda call=call: timings(lambda: call(shuffled), 3))
+                per_eval = allocated_per_eval(call, n_evals)
+                rate = n_evals / best
+                print(
+                    f"  {fn.__name__:<15}{losses:<7}{into:<6}{rate:13.3e}{n_evals / median:10.3e}"
+                    f"{rate / rate_loop[losses]:7.0f}x{old_best[0] / best:6.2f}x"
+                    f"{n_evals / shuffled_best[0]:10.3e}{per_eval:7.1f}"
                 )
-            )
-            tracemalloc.start()
-            one_thread(lambda fn=fn, losses=losses: fn(design, v, grid_i, losses))
-            peak = tracemalloc.get_traced_memory()[1]
-            tracemalloc.stop()
-            rate = n_evals / t
-            print(
-                f"  {fn.__name__:<15}{losses:<8}{rate:11.3e}{rate / rate_loop[losses]:8.0f}x"
-                f"{n_evals / t_shuf:11.3e}{peak / n_evals:8.1f}"
-            )
     print(
-        "  aims: >= 3e8 evaluations/s, >= 1000x the loop, <= 10 B/eval "
-        "(flow_split returns two arrays: 16 B)"
+        "  aims: >= 3e8 evaluations/s, >= 1000x the loop, <= 10 B/eval; x old: against the old "
+        "kernel\n  writing into ready arrays. flow_split gives two numbers (Q_o, Q_b) per "
+        "evaluation: 16 B of new output, 0 with out="
+    )
+
+    fresh = timings(lambda: np.empty((CURRENTS.size, v.size)).fill(1.0))
+    fresh2 = timings(
+        lambda: [a.fill(1.0) for a in (np.empty((CURRENTS.size, v.size)) for _ in range(2))]
+    )
+    reuse = timings(lambda: ready[0].fill(1.0))
+    print(
+        f"memory (numpy fill, one thread): new array {n_evals / fresh[0]:.3e}/s, two new arrays "
+        f"{n_evals / fresh2[0]:.3e}/s, ready array {n_evals / reuse[0]:.3e}/s "
+        f"({8 * n_evals / reuse[0] / 1e9:.1f} GB/s)"
     )
 
     cores = free_cores()
     wall = time.perf_counter
-    t1 = one_thread(lambda: best_of(lambda: mrshock.pressure_drop(design, v, grid_i), clock=wall))
-    tn = best_of(lambda: mrshock.pressure_drop(design, v, grid_i), clock=wall)
+    t1 = one_thread(
+        lambda: timings(lambda: mrshock.pressure_drop(design, v, grid_i, out=ready[0]), clock=wall)
+    )[0]
+    tn = timings(lambda: mrshock.pressure_drop(design, v, grid_i, out=ready[0]), clock=wall)[0]
     print(
-        f"threads: free cores now {cores}; pressure_drop on them {n_evals / tn:.3e}/s, "
+        f"threads: free cores now {cores}; pressure_drop (out=) on them {n_evals / tn:.3e}/s, "
         f"{t1 / tn:.2f}x one thread (aim: > 1 with a free core, never < 1 without)"
     )
 
     k = valve_constants(design, "total")
     v10 = np.linspace(-1.0, 2.0, 10)
-    t_plain = best_of(lambda: plain(-1.0, 0.5, k), 5, 20_000)
-    t_plain_c = best_of(lambda: plain(1.0, 0.5, k), 5, 20_000)
-    t_scalar = best_of(lambda: mrshock.pressure_drop(design, -1.0, 0.5), 5, 20_000)
-    t_ten = best_of(lambda: mrshock.pressure_drop(design, v10, 0.5), 5, 20_000)
-    print("small calls (aims: <= 5 us, <= 3x the plain-Python float evaluation)")
+    t_plain = timings(lambda: plain(-1.0, 0.5, k), 5, 20_000)
+    t_plain_c = timings(lambda: plain(1.0, 0.5, k), 5, 20_000)
+    t_scalar = timings(lambda: mrshock.pressure_drop(design, -1.0, 0.5), 5, 20_000)
+    t_ten = timings(lambda: mrshock.pressure_drop(design, v10, 0.5), 5, 20_000)
+    print("small calls, best / median (aims: <= 5 us, <= 3x the plain-Python float evaluation)")
     print(
-        f"  plain-Python float evaluation     : {t_plain * 1e6:6.2f} us rebound, "
-        f"{t_plain_c * 1e6:6.2f} us compression"
+        f"  plain-Python float evaluation     : {t_plain[0] * 1e6:5.2f} / {t_plain[1] * 1e6:5.2f} us"
+        f" rebound, {t_plain_c[0] * 1e6:5.2f} / {t_plain_c[1] * 1e6:5.2f} us compression"
     )
-    print(
-        f"  pressure_drop(design, -1.0, 0.5)  : {t_scalar * 1e6:6.2f} us  "
-        f"{t_scalar / t_plain:5.2f}x"
-    )
-    print(f"  pressure_drop(design, v[10], 0.5) : {t_ten * 1e6:6.2f} us  {t_ten / t_plain:5.2f}x")
+    for name, t in (("(design, -1.0, 0.5) ", t_scalar), ("(design, v[10], 0.5)", t_ten)):
+        print(
+            f"  pressure_drop{name}: {t[0] * 1e6:5.2f} / {t[1] * 1e6:5.2f} us  "
+            f"{t[0] / t_plain[0]:5.2f}x"
+        )
 
-    k = valve_constants(design, "total")
     ref = np.array([valve.valve_point(a, taus[b], k)[0] for a, b in zip(vs[:2000], cs[:2000])])
+    frozen = np.array([valve_point_frozen(a, taus[b], k)[0] for a, b in zip(vs[:2000], cs[:2000])])
     got = mrshock.pressure_drop(design, np.array(vs[:2000]), np.array(cs[:2000]))
     np.testing.assert_allclose(got, ref, rtol=1e-12, atol=0)
-    print("accuracy: kernel = per-point loop to rtol 1e-12 (2000 random points)")
+    old("total", False)
+    new = mrshock.pressure_drop(design, v, grid_i)
+    worst = max(
+        float(np.max(np.abs(new - ready[0]) / np.abs(ready[0]), initial=0.0, where=ready[0] != 0)),
+        float(np.max(np.abs(got - frozen) / np.abs(frozen), initial=0.0, where=frozen != 0)),
+    )
+    print(
+        "accuracy: kernel = per-point loop to rtol 1e-12 (2000 random points); "
+        f"largest relative difference to the old kernel {worst:.1e} (aim 1e-9)"
+    )
+    print(f"load average {load()}")
 
 
 if __name__ == "__main__":

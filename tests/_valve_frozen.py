@@ -3,7 +3,7 @@
 Written out in one piece so that later edits to :mod:`mrshock.valve` cannot change it: Eq 5, 13-15,
 19, 21, 24 (stable form), 25 and the case logic of ``valve_point`` with two divisions per point, and
 the row loop that indexes from ``start`` (numba cannot prove the index non-negative there, so it
-gathers and scatters). tests/test_valve_kernel.py checks the new kernel against this one;
+gathers and scatters), in :func:`compile_frozen_kernel`. tests/test_valve_kernel.py checks the new kernel against this one;
 bench/bench_valve.py measures both in the same run. Only :mod:`mrshock._jit`'s select helpers are
 shared (the compiled scalar forms are a ternary, max, min and sqrt).
 """
@@ -11,6 +11,8 @@ shared (the compiled scalar forms are a ternary, max, min and sqrt).
 from __future__ import annotations
 
 import math
+
+import numpy as np
 
 from mrshock._jit import maximum, minimum, select, sqrt
 
@@ -52,9 +54,30 @@ def valve_point_frozen(v, tau, k):
     )
 
 
-def valve_row_frozen(velocity, yield_stress, k, out, start, stop):
-    """The old kernel's pressure loop over one row (one yield stress per row): P1 - P2 into
-    ``out[start:stop]``."""
-    tau = yield_stress[0]
-    for j in range(start, stop):
-        out[j] = valve_point_frozen(velocity[j], tau, k)[0]
+def compile_frozen_kernel():
+    """The old row kernel compiled by numba as it was (``error_model="numpy"``): ``kernel(velocity,
+    tau, k, flow, out, bypass, start, stop)`` writes P1 - P2 (or Q_o and Q_b if ``flow``) for one
+    row at one yield stress and returns max |s_dot|, indexing from ``start`` as the old loop did.
+    Needs mrshock's compiled kernels loaded first (they register the select helpers)."""
+    import numba
+
+    point = numba.njit(error_model="numpy")(valve_point_frozen)
+
+    @numba.njit(error_model="numpy")
+    def kernel(velocity, tau, k, flow, out, bypass, start, stop):
+        bits = velocity.view(np.int64)
+        top = np.zeros(1, np.int64)
+        for j in range(start, stop):  # max |s_dot| by the bit patterns, as the old kernel did
+            m = bits[j] & 0x7FFFFFFFFFFFFFFF
+            top[0] = m if m > top[0] else top[0]
+        if flow:
+            for j in range(start, stop):
+                qo = point(velocity[j], tau, k)[1]
+                out[j] = qo
+                bypass[j] = math.pi / 4.0 * k.D1 * k.D1 * velocity[j] - qo
+        else:
+            for j in range(start, stop):
+                out[j] = point(velocity[j], tau, k)[0]
+        return top.view(np.float64)[0]
+
+    return kernel
