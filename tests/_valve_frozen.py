@@ -1,11 +1,11 @@
 """The valve kernel as it was before issue 14's second pass (main at 6265600), frozen.
 
 Written out in one piece so that later edits to :mod:`mrshock.valve` cannot change it: Eq 5, 13-15,
-19, 21, 24 (stable form), 25 and the case logic of ``valve_point`` with two divisions per point, and
-the row loop that indexes from ``start`` (numba cannot prove the index non-negative there, so it
-gathers and scatters), in :func:`compile_frozen_kernel`. tests/test_valve_kernel.py checks the new kernel against this one;
-bench/bench_valve.py measures both in the same run. Only :mod:`mrshock._jit`'s select helpers are
-shared (the compiled scalar forms are a ternary, max, min and sqrt).
+19, 21, 24 (stable form), 25 and the case logic of ``valve_point`` with two divisions per point,
+and (:func:`compile_frozen_kernel`) the row loop that indexes from ``start`` (numba cannot prove
+the index non-negative there, so it gathers and scatters). tests/test_valve_kernel.py checks the
+new kernel against this one; bench/bench_valve.py measures both in the same run. Only
+:mod:`mrshock._jit`'s select helpers are shared (compiled: a ternary, max, min and sqrt).
 """
 
 from __future__ import annotations

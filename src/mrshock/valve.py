@@ -11,7 +11,9 @@ floats, on numpy arrays and in a numba kernel that vectorises (see :mod:`mrshock
 functions (:func:`pressure_drop`, :func:`flow_split`, :func:`damping_force`,
 :func:`controllable_force`) take floats by float arithmetic, small arrays by numpy until loading
 the compiled kernel pays, and the rest by the kernel, on the free cores for large calls; all give
-the same numbers.
+the same numbers. The kernel takes its constants as one row per row of currents, so that constants
+which vary with the current (a field-dependent viscosity, :attr:`_Valve.viscosity_at_current`)
+cost nothing per point.
 """
 
 from __future__ import annotations
@@ -1091,12 +1093,14 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
     shape = _shape(v, tau)
     size = v.size if shape == v.shape else math.prod(shape)
     flow = output == SPLIT
-    constants = valve.constants_rows(losses, i)
-    if constants.ndim > 1:
-        # one row of constants per row of currents; currents along the last axis need them per
-        # point, which the numpy path below takes
-        mu_rows = _rows(np.asarray(i, dtype=float), shape, full_rows=False)
-        constants = valve.constants_rows(losses, mu_rows[:, 0]) if mu_rows.shape[1] == 1 else None
+    constants = valve.arrays[losses]
+    if hook is not None and np.ndim(i) == 0:
+        constants = valve.constants_rows(losses, i)
+    elif hook is not None:
+        # one row of constants per row of currents; currents along the last axis would need them
+        # per point, which the numpy path below takes
+        i_rows = _rows(i, shape, full_rows=False)
+        constants = valve.constants_rows(losses, i_rows[:, 0]) if i_rows.shape[1] == 1 else None
     if constants is not None and _use_kernel(size):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
         result, bypass = _outputs(out, shape, flow)
@@ -1161,7 +1165,8 @@ def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total", o
     Raises
     ------
     InputError
-        NaN or infinite velocity or current; unknown ``losses``.
+        NaN or infinite velocity or current; unknown ``losses``; an ``out`` that is not a
+        writeable C-contiguous float64 array of the broadcast shape.
     RangeError
         Current outside the field curve's range (never extrapolated).
     """
