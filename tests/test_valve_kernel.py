@@ -160,6 +160,16 @@ def test_threads_split_gives_the_same_numbers(kang, monkeypatch):
     rows = mrshock.pressure_drop(kang, v.reshape(-1, 2), 0.5)  # split by rows
     assert np.array_equal(one, two)
     assert np.array_equal(rows, mrshock.pressure_drop(kang, v, 0.5).reshape(-1, 2))
+    # constants per row of currents (a viscosity hook), split by columns and by rows
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    valve._valve(d).viscosity_at_current = lambda i: 0.29 + 0.1 * np.asarray(i, dtype=float)
+    two = mrshock.pressure_drop(d, v, grid)
+    many = np.linspace(0.0, 1.5, 1000)[:, None]  # more rows than columns
+    by_rows = mrshock.pressure_drop(d, v[:300], many)
+    monkeypatch.setattr(valve, "free_cores", lambda: 1)
+    assert np.array_equal(two, mrshock.pressure_drop(d, v, grid))
+    assert np.array_equal(by_rows, mrshock.pressure_drop(d, v[:300], many))
+    assert not np.allclose(two, one, rtol=1e-6)
 
 
 @given(

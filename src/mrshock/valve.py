@@ -1025,7 +1025,7 @@ def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
     threads = free_cores() if out.size >= PARALLEL_MIN_POINTS else 1
     if threads == 1:
         return kernel(vr, tr, kr, scale, flow, out, bypass, 0, rows, 0, n)
-    if n >= rows and kr.shape[0] == 1:  # split the columns, else the rows
+    if n >= rows:  # split the columns, else the rows
         parts = [(0, rows, n * p // threads, n * (p + 1) // threads) for p in range(threads)]
     else:
         parts = [(rows * p // threads, rows * (p + 1) // threads, 0, n) for p in range(threads)]
