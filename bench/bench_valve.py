@@ -180,6 +180,7 @@ def main():
     print(
         f"threads: free cores now {cores}; pressure_drop (out=) on them {n_evals / tn:.3e}/s, "
         f"{t1 / tn:.2f}x one thread (aim: > 1 with a free core, never < 1 without)"
+        + ("; both ran on one thread, so the ratio is the noise of wall time" if cores == 1 else "")
     )
 
     k = valve_constants(design, "total")
