@@ -858,7 +858,7 @@ def _kernels(kernel):
 
 
 def _use_kernel(points: int, call_seconds: float = 5e-5) -> bool:
-    if points >= KERNEL_MIN_POINTS or is_compiled(valve_rows):
+    if points >= KERNEL_MIN_POINTS or is_compiled(valve_rows) or is_compiled(valve_points):
         return True
     _numpy_seconds[0] += call_seconds + 6e-8 * points
     return _numpy_seconds[0] > KERNEL_LOAD_SECONDS
