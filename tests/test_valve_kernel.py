@@ -266,6 +266,11 @@ def test_bad_out_arrays_are_refused_by_name(kang):
             mrshock.pressure_drop(kang, v, 0.5, out=bad)
     with pytest.raises(mrshock.errors.InputError, match="pair"):
         mrshock.flow_split(kang, v, 0.5, out=np.empty(10))
+    with pytest.raises(mrshock.errors.InputError, match="overlaps"):
+        mrshock.pressure_drop(kang, v, 0.5, out=v)
+    same = np.empty(10)
+    with pytest.raises(mrshock.errors.InputError, match="overlaps"):
+        mrshock.flow_split(kang, v, 0.5, out=(same, same))
 
 
 @pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])

@@ -823,9 +823,10 @@ def valve_points(stroke_velocity, yield_stress, constants, scale, flow, out, byp
     reshaping). ``yield_stress`` has 1 or n entries, ``constants`` is one row. Returns the largest
     |s_dot| [m/s]."""
     n = stroke_velocity.size
+    speed = largest_magnitude(stroke_velocity, 0, n)
     k = valve_constants_from_array(constants)
     valve_row(stroke_velocity, yield_stress, k, scale, flow, out, bypass, 0, n)
-    return largest_magnitude(stroke_velocity, 0, n)
+    return speed
 
 
 def valve_scalar(stroke_velocity, yield_stress, constants):
@@ -972,9 +973,10 @@ def _rows(a, shape, full_rows: bool):
     return np.ascontiguousarray(b).reshape(-1, b.shape[-1])
 
 
-def _outputs(out, shape, flow):
+def _outputs(out, shape, flow, inputs):
     """The kernel's output arrays (out, bypass) of ``shape``: new ones, or the caller's ``out``
-    (an array, or a pair for ``flow``) once checked (InputError naming ``out``)."""
+    (an array, or a pair for ``flow``) once checked (InputError naming ``out``), none of them
+    overlapping one of ``inputs`` or each other."""
     if out is None:
         return np.empty(shape), np.empty(shape) if flow else None
     given = tuple(out) if flow and isinstance(out, (tuple, list)) else (out,)
@@ -994,6 +996,11 @@ def _outputs(out, shape, flow):
             )
     if len(given) != (2 if flow else 1):
         raise InputError("out", f"{len(given)} arrays", "a pair of arrays (Q_o, Q_b)")
+    others = [*inputs, *given[1:]]
+    if any(np.may_share_memory(given[0], b) for b in others):
+        raise InputError(
+            "out", "an array that overlaps an input or the other output", "its own memory"
+        )
     return given if flow else (given[0], None)
 
 
@@ -1103,7 +1110,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         constants = valve.constants_rows(losses, i_rows[:, 0]) if i_rows.shape[1] == 1 else None
     if constants is not None and _use_kernel(size):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
-        result, bypass = _outputs(out, shape, flow)
+        result, bypass = _outputs(out, shape, flow, (v, tau))
         speed = _run_kernel(v, tau, tau_row, constants, scale, flow, shape, result, bypass)
         if not math.isfinite(speed):
             finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
@@ -1116,7 +1123,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         )
         dp, qo = valve_point(v, tau, kc)
         value = qo if flow else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
-        result, bypass = _outputs(out, shape, flow)
+        result, bypass = _outputs(out, shape, flow, (v, tau))
         np.copyto(result, np.broadcast_to(value, shape))
         if flow:
             np.copyto(bypass, flow_rate_eq5(k.D1, v) - result)
