@@ -283,8 +283,8 @@ def test_constants_follow_a_viscosity_that_varies_with_the_current(
     """The hook for a field-dependent plastic viscosity: each current gets the constants of a
     design with that viscosity (C1, C4 and Eq 14's mu), built independently by Design.updated."""
     monkeypatch.setattr(valve, "_use_kernel", lambda points, *_: kernel)
-    compiled = valve.is_compiled
-    monkeypatch.setattr(valve, "is_compiled", lambda fn: kernel and compiled(fn))
+    if not kernel:
+        monkeypatch.setattr(valve, "_LOADED", {})
     d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
     assert d is not kang
 

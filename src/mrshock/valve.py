@@ -27,7 +27,7 @@ import weakref
 import numpy as np
 
 from ._cache import by_identity
-from ._jit import compile_kernel, free_cores, is_compiled, jitable, maximum, minimum, select, sqrt
+from ._jit import compile_kernel, free_cores, jitable, maximum, minimum, select, sqrt
 from .design import Design, as_design
 from .errors import InputError, ModelRangeWarning
 from .hydraulics import (
@@ -852,14 +852,20 @@ _NO_BYPASS = np.empty((1, 1))  # the kernel's ``bypass`` when it writes none
 _NO_BYPASS_1D = _NO_BYPASS[0]
 
 
+#: The kernels loaded in this process: kernel -> compiled (a dict lookup, for the small calls).
+_LOADED: dict = {}
+
+
 @functools.cache
 def _kernels(kernel):
     """The compiled form of one of this module's kernels (loaded on first use)."""
-    return compile_kernel(kernel, error_model="numpy", nogil=True)
+    compiled = compile_kernel(kernel, error_model="numpy", nogil=True)
+    _LOADED[kernel] = compiled
+    return compiled
 
 
 def _use_kernel(points: int, call_seconds: float = 5e-5) -> bool:
-    if points >= KERNEL_MIN_POINTS or is_compiled(valve_rows) or is_compiled(valve_points):
+    if points >= KERNEL_MIN_POINTS or valve_rows in _LOADED or valve_points in _LOADED:
         return True
     _numpy_seconds[0] += call_seconds + 6e-8 * points
     return _numpy_seconds[0] > KERNEL_LOAD_SECONDS
@@ -1011,7 +1017,7 @@ def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
     n = shape[-1] if shape else 1
     if len(shape) == 1 and v.ndim == 1 and tau_row is not None and constants.ndim == 1:
         if n < PARALLEL_MIN_POINTS or free_cores() == 1:
-            kernel = _kernels(valve_points)
+            kernel = _LOADED.get(valve_points) or _kernels(valve_points)
             v = v if v.flags.c_contiguous else np.ascontiguousarray(v)
             return kernel(
                 v,
@@ -1071,8 +1077,11 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
             stroke_velocity_array(v)  # raises the InputError
         tau = valve.yield_stress(i)
         row = valve.constants_rows(losses, i)
-        if is_compiled(valve_scalar) or _use_kernel(1, 4e-6):
-            dp, qo = _kernels(valve_scalar)(v, tau, row)
+        scalar = _LOADED.get(valve_scalar)
+        if scalar is None and _use_kernel(1, 4e-6):
+            scalar = _kernels(valve_scalar)
+        if scalar is not None:
+            dp, qo = scalar(v, tau, row)
         else:
             dp, qo = valve_point(v, tau, k if hook is None else ValveConstants(*row.tolist()))
         valve.warn_if_turbulent(abs(v))
