@@ -173,14 +173,26 @@ def main():
 
     cores = free_cores()
     wall = time.perf_counter
-    t1 = one_thread(
-        lambda: timings(lambda: mrshock.pressure_drop(design, v, grid_i, out=ready[0]), clock=wall)
-    )[0]
-    tn = timings(lambda: mrshock.pressure_drop(design, v, grid_i, out=ready[0]), clock=wall)[0]
+
+    def threaded():
+        return mrshock.pressure_drop(design, v, grid_i, out=ready[0])
+
+    t1 = one_thread(lambda: timings(threaded, 15, clock=wall))[0]
+    tn = timings(threaded, 15, clock=wall)[0]
     print(
         f"threads: free cores now {cores}; pressure_drop (out=) on them {n_evals / tn:.3e}/s, "
         f"{t1 / tn:.2f}x one thread (aim: > 1 with a free core, never < 1 without)"
         + ("; both ran on one thread, so the ratio is the noise of wall time" if cores == 1 else "")
+    )
+
+    forced = valve.free_cores
+    valve.free_cores = lambda: 2
+    try:
+        t2 = timings(threaded, 15, clock=wall)[0]
+    finally:
+        valve.free_cores = forced
+    print(
+        f"  two threads forced (whatever the load): {n_evals / t2:.3e}/s, {t1 / t2:.2f}x one thread"
     )
 
     k = valve_constants(design, "total")
