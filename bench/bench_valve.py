@@ -14,7 +14,8 @@ Measured in one run, best and median of several, each against baselines measured
    loop, <= 10 B/eval.
 2. Memory: numpy writing the same output (8 B per evaluation) into new and into ready arrays, the
    bound new output puts on any kernel (the first touch of fresh memory).
-3. The same call on the free cores against one thread (a ratio > 1 only if a core is free).
+3. The same call on the free cores, and on two threads forced, against one thread (a ratio > 1
+   only if a core is free).
 4. A scalar and a 10-point call against the plain-Python float evaluation of one point (tau_y by
    float arithmetic and ``valve_point``, constants ready). Aims: <= 5 us, <= 3x.
 5. Accuracy: the kernel against the per-point loop (rtol 1e-12) and against the old kernel.

@@ -332,3 +332,22 @@ def test_kernel_cache_folder_is_set_per_function_not_for_the_process(kang):
     theirs = FunctionCache(users_function)._impl._locator
     assert type(theirs) is not type(ours)
     assert not theirs.get_cache_path().startswith(str(_jit._cache_dir(valve.valve_points).parent))
+
+
+def test_reynolds_check_takes_the_viscosity_of_the_current(kang):
+    """With a viscosity hook the laminar check uses the call's smallest viscosity: a thin fluid at
+    full current makes a speed turbulent that is laminar at the fluid's own viscosity."""
+    import warnings
+
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    speed = 0.5 * valve._valve(d).laminar_speed
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", mrshock.errors.ModelRangeWarning)
+        mrshock.pressure_drop(d, speed, 1.5)
+        mrshock.pressure_drop(d, np.array([0.0, speed]), np.array([0.0, 1.5]))
+    valve._valve(d).viscosity_at_current = lambda i: (
+        kang.fluid.plastic_viscosity / (1.0 + 3.0 * np.asarray(i, dtype=float))
+    )
+    for v, i in ((speed, 1.5), (np.array([0.0, speed]), np.array([0.0, 1.5]))):
+        with pytest.warns(mrshock.errors.ModelRangeWarning, match="Reynolds"):
+            mrshock.pressure_drop(d, v, i)

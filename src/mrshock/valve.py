@@ -936,12 +936,15 @@ class _Valve:
         mu = self.viscosity_at_current(current)
         return valve_constants_rows(self.ref(), losses, mu)
 
-    def warn_if_turbulent(self, speed: float):
+    def warn_if_turbulent(self, speed: float, viscosity=None):
         """ModelRangeWarning if the orifice Reynolds number at stroke speed |s_dot| [m/s] (all
-        flow through the orifice, Eq 5, 6) exceeds the laminar limit."""
-        if not speed > self.laminar_speed:
-            return
+        flow through the orifice, Eq 5, 6) exceeds the laminar limit; at plastic viscosity
+        ``viscosity`` [Pa s] if given (the smallest of the call's, with a viscosity hook), else
+        the fluid's."""
         d1, rho, mu, d_o = self.reynolds
+        if viscosity is None and not speed > self.laminar_speed:
+            return
+        mu = mu if viscosity is None else viscosity
         re = abs(reynolds_number_eq6(rho, mu, flow_rate_eq5(d1, speed), d_o))
         if re > LAMINAR_REYNOLDS_LIMIT:
             warnings.warn(
@@ -1084,7 +1087,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
             dp, qo = scalar(v, tau, row)
         else:
             dp, qo = valve_point(v, tau, k if hook is None else ValveConstants(*row.tolist()))
-        valve.warn_if_turbulent(abs(v))
+        valve.warn_if_turbulent(abs(v), None if hook is None else float(hook(i)))
         if output == PRESSURE:
             return dp
         if output == FORCE:
@@ -1140,7 +1143,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
     if speed > MAX_STROKE_VELOCITY:
         stroke_velocity_array(v)  # raises the InputError
     if size:
-        valve.warn_if_turbulent(speed)
+        valve.warn_if_turbulent(speed, None if hook is None else float(np.min(hook(i))))
     if out is not None:
         return out
     return (_out(result), _out(bypass)) if flow else _out(result)
