@@ -167,10 +167,11 @@ def yield_pressure_drop_eq13(
     >>> print(abs(force / 2.095e3 - 1) < 0.03)
     True
     """
-    # tau_y / t_o sum L_p grouped apart from c: one value per row of a kernel (not a division per
-    # point), and the same to the last bit or two
+    # tau_y sum L_p / t_o grouped apart from c, and sum L_p / t_o apart from tau_y: a constant of
+    # the kernel (no division per point, even where tau_y varies per point); the same to the last
+    # bit or two
     return (
-        c * (yield_stress / orifice_gap * pole_length_sum)
+        c * (yield_stress * (pole_length_sum / orifice_gap))
         + YIELD_COEFFICIENT * initial_yield_stress / orifice_gap * (valve_length - pole_length_sum)
     ) * direction
 
@@ -242,8 +243,9 @@ def orifice_yield_drop(
 
     3.07 ((tau_y - tau_0) / t_o sum L_p + tau_0 / t_o L).
     """
+    # sum L_p / t_o grouped: a constant of the kernel, no division per point
     return YIELD_COEFFICIENT * (
-        (yield_stress - initial_yield_stress) / orifice_gap * pole_length_sum
+        (yield_stress - initial_yield_stress) * (pole_length_sum / orifice_gap)
         + initial_yield_stress / orifice_gap * valve_length
     )
 
