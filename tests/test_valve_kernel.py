@@ -93,7 +93,8 @@ def test_kernel_numpy_and_float_loop_agree(d, losses, seed):
 @given(designs(), LOSSES, st.integers(0, 2**31))
 def test_kernel_equals_the_frozen_old_kernel(d, losses, seed):
     """Issue 14: the faster kernel keeps today's numbers to 1e-9 (it is built to differ by at most
-    a rounding or two: one division shared by Eq 14 and Eq 24, tau_y / t_o grouped in Eq 13)."""
+    a rounding or two: one division shared by Eq 14 and Eq 24, sum L_p / t_o grouped in Eq 13
+    and the orifice yield term)."""
     v = _velocities(300, seed)
     currents = np.array([0.0, 0.3, 1.5])
     k = valve_constants(d, losses)
