@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import statistics
 import time
 
 
@@ -27,6 +28,18 @@ def best_of(fn, repeat: int = 3, number: int = 1, clock=time.perf_counter):
     (float, object)
         Seconds per call, and what ``fn`` returned last.
     """
+    best, _, out = _runs(fn, repeat, number, clock)
+    return best, out
+
+
+def timings(fn, repeat: int = 3, number: int = 1, clock=time.perf_counter):
+    """(best, median) time per call [s] over ``repeat`` runs of ``number`` calls of ``fn``; the
+    arguments as :func:`best_of`."""
+    best, median, _ = _runs(fn, repeat, number, clock)
+    return best, median
+
+
+def _runs(fn, repeat, number, clock):
     times = []
     out = None
     for _ in range(repeat):
@@ -34,4 +47,4 @@ def best_of(fn, repeat: int = 3, number: int = 1, clock=time.perf_counter):
         for _ in range(number):
             out = fn()
         times.append((clock() - t) / number)
-    return min(times), out
+    return min(times), statistics.median(times), out

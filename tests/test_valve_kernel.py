@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import mrshock
+from _valve_frozen import valve_point_frozen
 from conftest import designs
 from mrshock import valve
 from mrshock.hydraulics import flow_rate_eq5, valve_constants
@@ -88,6 +89,27 @@ def test_kernel_numpy_and_float_loop_agree(d, losses, seed):
         )
 
 
+@SETTINGS
+@given(designs(), LOSSES, st.integers(0, 2**31))
+def test_kernel_equals_the_frozen_old_kernel(d, losses, seed):
+    """Issue 14: the faster kernel keeps today's numbers to 1e-9 (it is built to differ by at most
+    a rounding or two: one division shared by Eq 14 and Eq 24, sum L_p / t_o grouped in Eq 13
+    and the orifice yield term)."""
+    v = _velocities(300, seed)
+    currents = np.array([0.0, 0.3, 1.5])
+    k = valve_constants(d, losses)
+    tau = d.yield_stress_at_current(currents)
+    old = np.array([[valve_point_frozen(float(x), float(t), k) for x in v] for t in tau])
+    dp, qo = (
+        mrshock.pressure_drop(d, v, currents[:, None], losses),
+        mrshock.flow_split(d, v, currents[:, None], losses)[0],
+    )
+    np.testing.assert_allclose(dp, old[..., 0], rtol=1e-9, atol=0)
+    np.testing.assert_allclose(qo, old[..., 1], rtol=1e-9, atol=0)
+    new = np.array([[valve_point(float(x), float(t), k) for x in v] for t in tau])
+    np.testing.assert_allclose(new, old, rtol=1e-9, atol=0)
+
+
 @pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])
 @pytest.mark.parametrize("what", sorted(FUNCTIONS))
 @pytest.mark.parametrize(
@@ -139,6 +161,16 @@ def test_threads_split_gives_the_same_numbers(kang, monkeypatch):
     rows = mrshock.pressure_drop(kang, v.reshape(-1, 2), 0.5)  # split by rows
     assert np.array_equal(one, two)
     assert np.array_equal(rows, mrshock.pressure_drop(kang, v, 0.5).reshape(-1, 2))
+    # constants per row of currents (a viscosity hook), split by columns and by rows
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    valve._valve(d).viscosity_at_current = lambda i: 0.29 + 0.1 * np.asarray(i, dtype=float)
+    two = mrshock.pressure_drop(d, v, grid)
+    many = np.linspace(0.0, 1.5, 1000)[:, None]  # more rows than columns
+    by_rows = mrshock.pressure_drop(d, v[:300], many)
+    monkeypatch.setattr(valve, "free_cores", lambda: 1)
+    assert np.array_equal(two, mrshock.pressure_drop(d, v, grid))
+    assert np.array_equal(by_rows, mrshock.pressure_drop(d, v[:300], many))
+    assert not np.allclose(two, one, rtol=1e-6)
 
 
 @given(
@@ -199,3 +231,124 @@ def test_free_cores_is_a_core_count_and_obeys_the_cap(monkeypatch):
         assert 1 <= free_cores() <= cores
     monkeypatch.setenv("MRSHOCK_THREADS", "1")
     assert free_cores() == 1
+
+
+@pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])
+def test_out_arrays_get_the_same_numbers_and_nothing_is_allocated(kang, monkeypatch, kernel):
+    import tracemalloc
+
+    monkeypatch.setattr(valve, "_use_kernel", lambda points: kernel)
+    v = np.random.default_rng(5).uniform(-2.0, 2.5, 50_000)
+    grid = np.array([0.0, 0.7, 1.5])[:, None]
+    for fn in (mrshock.pressure_drop, mrshock.damping_force):
+        out = np.full((3, v.size), np.nan)
+        assert fn(kang, v, grid, out=out) is out
+        assert np.array_equal(out, fn(kang, v, grid))
+    pair = (np.empty((3, v.size)), np.empty((3, v.size)))
+    qo, qb = mrshock.flow_split(kang, v, grid, out=pair)
+    assert qo is pair[0] and qb is pair[1]
+    ref = mrshock.flow_split(kang, v, grid)
+    assert np.array_equal(qo, ref[0]) and np.array_equal(qb, ref[1])
+    if kernel:
+        out = np.empty((3, v.size))
+        mrshock.pressure_drop(kang, v, grid, out=out)
+        tracemalloc.start()
+        mrshock.pressure_drop(kang, v, grid, out=out)
+        mrshock.flow_split(kang, v, grid, out=pair)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        assert peak < 0.01 * out.nbytes, peak
+
+
+def test_bad_out_arrays_are_refused_by_name(kang):
+    v = np.linspace(-1.0, 1.0, 10)
+    for bad in (np.empty(9), np.empty(10, dtype=np.float32), np.empty(20)[::2], [0.0] * 10):
+        with pytest.raises(mrshock.errors.InputError, match="out"):
+            mrshock.pressure_drop(kang, v, 0.5, out=bad)
+    with pytest.raises(mrshock.errors.InputError, match="pair"):
+        mrshock.flow_split(kang, v, 0.5, out=np.empty(10))
+    with pytest.raises(mrshock.errors.InputError, match="overlaps"):
+        mrshock.pressure_drop(kang, v, 0.5, out=v)
+    same = np.empty(10)
+    with pytest.raises(mrshock.errors.InputError, match="overlaps"):
+        mrshock.flow_split(kang, v, 0.5, out=(same, same))
+
+
+@pytest.mark.parametrize("kernel", [False, True], ids=["numpy", "kernel"])
+@pytest.mark.parametrize(
+    "v_shape, i_shape", [((), ()), ((40,), ()), ((40,), (3, 1)), ((3, 40), (3, 40)), ((40,), (40,))]
+)
+def test_constants_follow_a_viscosity_that_varies_with_the_current(
+    kang, monkeypatch, kernel, v_shape, i_shape
+):
+    """The hook for a field-dependent plastic viscosity: each current gets the constants of a
+    design with that viscosity (C1, C4 and Eq 14's mu), built independently by Design.updated."""
+    monkeypatch.setattr(valve, "_use_kernel", lambda points, *_: kernel)
+    if not kernel:
+        monkeypatch.setattr(valve, "_LOADED", {})
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    assert d is not kang
+
+    def mu(current):
+        return 0.29 * (1.0 + 0.4 * np.asarray(current, dtype=float) ** 2)
+
+    valve._valve(d).viscosity_at_current = mu
+    rng = np.random.default_rng(6)
+    v = rng.uniform(-2.0, 2.5, v_shape) if v_shape else -0.9
+    i = rng.uniform(0.0, 1.5, i_shape) if i_shape else 1.1
+    vb, ib = np.broadcast_arrays(np.asarray(v, float), np.asarray(i, float))
+    ref_dp, ref_qo = [], []
+    for x, c in zip(vb.ravel().tolist(), ib.ravel().tolist()):
+        k = valve_constants(kang.updated({"fluid.plastic_viscosity": float(mu(c))}), "total")
+        dp, qo = valve_point(x, float(kang.yield_stress_at_current(c)), k)
+        ref_dp.append(dp)
+        ref_qo.append(qo)
+    got = mrshock.pressure_drop(d, v, i)
+    np.testing.assert_allclose(got, np.reshape(ref_dp, vb.shape), rtol=1e-12, atol=0)
+    qo = mrshock.flow_split(d, v, i)[0]
+    np.testing.assert_allclose(qo, np.reshape(ref_qo, vb.shape), rtol=1e-12, atol=0)
+    # and a constant viscosity is today's model
+    assert not np.allclose(got, mrshock.pressure_drop(kang, v, i), rtol=1e-6)
+
+
+def test_kernel_cache_folder_is_set_per_function_not_for_the_process(kang):
+    """Issue 15 item 7: mrshock's kernels are cached in their hash-named folder through a locator
+    of their own; numba's CACHE_DIR and a user's own cached function are left where numba puts
+    them."""
+    import os
+
+    import numba
+    from numba.core.caching import FunctionCache
+
+    from mrshock import _jit
+
+    mrshock.pressure_drop(kang, np.zeros(valve.KERNEL_MIN_POINTS), 0.5)  # loads the kernel
+    assert numba.config.CACHE_DIR == os.environ.get("NUMBA_CACHE_DIR", "")
+    ours = FunctionCache(valve.valve_points)._impl._locator
+    assert ours.get_cache_path() == str(_jit._cache_dir(valve.valve_points))
+
+    def users_function(x):
+        return x
+
+    theirs = FunctionCache(users_function)._impl._locator
+    assert type(theirs) is not type(ours)
+    assert not theirs.get_cache_path().startswith(str(_jit._cache_dir(valve.valve_points).parent))
+
+
+def test_reynolds_check_takes_the_viscosity_of_the_current(kang):
+    """With a viscosity hook the laminar check uses the call's smallest viscosity: a thin fluid at
+    full current makes a speed turbulent that is laminar at the fluid's own viscosity."""
+    import warnings
+
+    d = kang.updated({"fluid.plastic_viscosity": kang.fluid.plastic_viscosity})
+    speed = 0.5 * valve._valve(d).laminar_speed
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", mrshock.errors.ModelRangeWarning)
+        mrshock.pressure_drop(d, speed, 1.5)
+        mrshock.pressure_drop(d, np.array([0.0, speed]), np.array([0.0, 1.5]))
+    valve._valve(d).viscosity_at_current = lambda i: (
+        kang.fluid.plastic_viscosity / (1.0 + 3.0 * np.asarray(i, dtype=float))
+    )
+    for v, i in ((speed, 1.5), (np.array([0.0, speed]), np.array([0.0, 1.5]))):
+        with pytest.warns(mrshock.errors.ModelRangeWarning, match="Reynolds"):
+            mrshock.pressure_drop(d, v, i)

@@ -11,7 +11,9 @@ floats, on numpy arrays and in a numba kernel that vectorises (see :mod:`mrshock
 functions (:func:`pressure_drop`, :func:`flow_split`, :func:`damping_force`,
 :func:`controllable_force`) take floats by float arithmetic, small arrays by numpy until loading
 the compiled kernel pays, and the rest by the kernel, on the free cores for large calls; all give
-the same numbers.
+the same numbers. The kernel takes its constants as one row per row of currents, so that constants
+which vary with the current (a field-dependent viscosity, :attr:`_Valve.viscosity_at_current`)
+cost nothing per point.
 """
 
 from __future__ import annotations
@@ -25,15 +27,17 @@ import weakref
 import numpy as np
 
 from ._cache import by_identity
-from ._jit import compile_kernel, free_cores, is_compiled, jitable, maximum, minimum, select, sqrt
+from ._jit import compile_kernel, free_cores, jitable, maximum, minimum, select, sqrt
 from .design import Design, as_design
-from .errors import ModelRangeWarning
+from .errors import InputError, ModelRangeWarning
 from .hydraulics import (
     LAMINAR_REYNOLDS_LIMIT,
+    ValveConstants,
     flow_rate_eq5,
     reynolds_number_eq6,
     valve_constants,
     valve_constants_from_array,
+    valve_constants_rows,
 )
 from .inputs import (
     LOSS_MODELS,
@@ -96,8 +100,19 @@ def yang_c_eq14(viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_st
     >>> print(yang_c_eq14(0.290, 0.0, 43.75e-3, 2.450e-3, 166.3))
     2.07
     """
+    numerator, denominator = yang_c_fraction(
+        viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_stress
+    )
+    return 2.07 + numerator / denominator
+
+
+@jitable
+def yang_c_fraction(viscosity, orifice_flow, orifice_diameter, orifice_gap, yield_stress):
+    """Numerator and denominator [Pa m^3] of the fraction in Eq 14 (:func:`yang_c_eq14`):
+    (12 mu |Q_o|, 12 mu |Q_o| + 0.4 pi D_o t_o^2 tau_y). :func:`valve_point` divides them in one
+    division shared with Eq 24."""
     visc = 12.0 * viscosity * abs(orifice_flow)
-    return 2.07 + visc / (visc + 0.4 * math.pi * orifice_diameter * orifice_gap**2 * yield_stress)
+    return visc, visc + 0.4 * math.pi * orifice_diameter * orifice_gap**2 * yield_stress
 
 
 @jitable
@@ -152,8 +167,11 @@ def yield_pressure_drop_eq13(
     >>> print(abs(force / 2.095e3 - 1) < 0.03)
     True
     """
+    # tau_y sum L_p / t_o grouped apart from c, and sum L_p / t_o apart from tau_y: a constant of
+    # the kernel (no division per point, even where tau_y varies per point); the same to the last
+    # bit or two
     return (
-        c * yield_stress / orifice_gap * pole_length_sum
+        c * (yield_stress * (pole_length_sum / orifice_gap))
         + YIELD_COEFFICIENT * initial_yield_stress / orifice_gap * (valve_length - pole_length_sum)
     ) * direction
 
@@ -225,8 +243,9 @@ def orifice_yield_drop(
 
     3.07 ((tau_y - tau_0) / t_o sum L_p + tau_0 / t_o L).
     """
+    # sum L_p / t_o grouped: a constant of the kernel, no division per point
     return YIELD_COEFFICIENT * (
-        (yield_stress - initial_yield_stress) / orifice_gap * pole_length_sum
+        (yield_stress - initial_yield_stress) * (pole_length_sum / orifice_gap)
         + initial_yield_stress / orifice_gap * valve_length
     )
 
@@ -487,10 +506,21 @@ def orifice_flow_rebound_eq24(C1, C3, C4, C5, flow_rate, yield_difference):
     >>> print(abs(-qo / 1.886e-3 - 1) < 0.02, abs(-qb / 1.508e-3 - 1) < 0.02)
     True True
     """
+    numerator, denominator = orifice_flow_rebound_fraction(
+        C1, C3, C4, C5, flow_rate, yield_difference
+    )
+    return numerator / denominator
+
+
+@jitable
+def orifice_flow_rebound_fraction(C1, C3, C4, C5, flow_rate, yield_difference):
+    """Numerator [Pa] and denominator [Pa s/m^3] of Eq 24's stable form
+    (:func:`orifice_flow_rebound_eq24`): (-2 C, B + sqrt(B^2 - 4 A C)). :func:`valve_point`
+    divides them in one division shared with Eq 14."""
     a = C5 - C3
     b = C1 + C4 - 2.0 * C5 * flow_rate
     c = -(C4 * flow_rate - C5 * flow_rate * flow_rate + yield_difference)
-    return -2.0 * c / (b + sqrt(maximum(b * b - 4.0 * a * c, 0.0)))
+    return -2.0 * c, b + sqrt(maximum(b * b - 4.0 * a * c, 0.0))
 
 
 @jitable
@@ -662,17 +692,21 @@ def valve_point(stroke_velocity, yield_stress, k):
     compression = q > 0.0
     q_c = select(compression, q, 1.0)
     q_r = select(compression, -1.0, q)
-    c = yang_c_eq14(k.mu, q_c, k.D_o, k.t_o, yield_stress)
-    dp_c = compression_pressure_drop_eq15(
-        k.C1, k.C2, q_c, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
-    )
     d = orifice_yield_drop(yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L) - bypass_yield_drop(
         k.tau0, k.t_b, k.L
     )
+    # one division for both cases: Eq 14's fraction where compression, Eq 24 where rebound
+    # (Eq 28 if C3 = C5 = 0); the operands are chosen first, so each is the number it was
+    n14, d14 = yang_c_fraction(k.mu, q_c, k.D_o, k.t_o, yield_stress)
+    n24, d24 = orifice_flow_rebound_fraction(k.C1, k.C3, k.C4, k.C5, q_r, d)
+    ratio = select(compression, n14, n24) / select(compression, d14, d24)
+    c = 2.07 + ratio  # Eq 14
+    dp_c = compression_pressure_drop_eq15(
+        k.C1, k.C2, q_c, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
+    )
     orifice_blocked = k.C4 * q_r - k.C5 * q_r * q_r + d >= 0.0
     bypass_blocked = k.C1 * q_r - k.C3 * q_r * q_r - d >= 0.0
-    qo = orifice_flow_rebound_eq24(k.C1, k.C3, k.C4, k.C5, q_r, d)  # Eq 28 if C3 = C5 = 0
-    qo = minimum(maximum(qo, q_r), 0.0)  # round-off only: the root lies in [Q, 0]
+    qo = minimum(maximum(ratio, q_r), 0.0)  # Eq 24; round-off only: the root lies in [Q, 0]
     qo = select(orifice_blocked, 0.0, select(bypass_blocked, q_r, qo))
     # Eq 19 on the orifice where it carries more than half the flow (always where the bypass is
     # blocked, Q_o = Q): the same value as Eq 25, as Eq 19 = Eq 21 at the root, without the
@@ -700,9 +734,9 @@ ABS_MASK = 0x7FFFFFFFFFFFFFFF
 def largest_magnitude(values, start, stop):
     """max |values[start:stop]| as a float (inf or NaN if one is not finite), by an integer max
     over the bit patterns (:data:`ABS_MASK`), which vectorises where a float max would not."""
-    bits = values.view(np.int64)
+    bits = values[start:stop].view(np.int64)
     top = np.zeros(1, np.int64)
-    for j in range(start, stop):
+    for j in range(bits.size):  # from 0: numba knows j >= 0 and loads without a gather
         b = bits[j] & ABS_MASK
         top[0] = b if b > top[0] else top[0]
     return top.view(np.float64)[0]
@@ -715,26 +749,34 @@ def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
 
     ``yield_stress`` has one entry (for the whole row) or one per point. Each case is its own
     branch-free loop, so that it vectorises; ``scale`` = 1 or the area of Eq 3 multiplies exactly
-    as :func:`damping_force_eq3` does.
+    as :func:`damping_force_eq3` does. The loops run over slices from index 0, so that numba knows
+    every index is non-negative: from ``start`` it would wrap negative indices, and the vectorised
+    loop would gather its loads and scatter its stores (half the speed).
     """
     tau = yield_stress[0]
     per_point = yield_stress.size > 1
+    v = velocity[start:stop]
+    o = out[start:stop]
     if flow and per_point:
-        for j in range(start, stop):
-            qo = valve_point(velocity[j], yield_stress[j], k)[1]
-            out[j] = qo
-            bypass[j] = flow_rate_eq5(k.D1, velocity[j]) - qo
+        y = yield_stress[start:stop]
+        b = bypass[start:stop]
+        for j in range(v.size):
+            qo = valve_point(v[j], y[j], k)[1]
+            o[j] = qo
+            b[j] = flow_rate_eq5(k.D1, v[j]) - qo
     elif flow:
-        for j in range(start, stop):
-            qo = valve_point(velocity[j], tau, k)[1]
-            out[j] = qo
-            bypass[j] = flow_rate_eq5(k.D1, velocity[j]) - qo
+        b = bypass[start:stop]
+        for j in range(v.size):
+            qo = valve_point(v[j], tau, k)[1]
+            o[j] = qo
+            b[j] = flow_rate_eq5(k.D1, v[j]) - qo
     elif per_point:
-        for j in range(start, stop):
-            out[j] = scale * valve_point(velocity[j], yield_stress[j], k)[0]
+        y = yield_stress[start:stop]
+        for j in range(v.size):
+            o[j] = scale * valve_point(v[j], y[j], k)[0]
     else:
-        for j in range(start, stop):
-            out[j] = scale * valve_point(velocity[j], tau, k)[0]
+        for j in range(v.size):
+            o[j] = scale * valve_point(v[j], tau, k)[0]
 
 
 def valve_rows(
@@ -753,11 +795,11 @@ def valve_rows(
     """Kernel (compiled by numba with ``error_model="numpy"``, ``nogil``): :func:`valve_row` over
     rows ``row_start:row_stop`` of ``out`` (R, n), columns ``start:stop``.
 
-    ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` the
-    :class:`~mrshock.hydraulics.ValveConstants` as an array; ``bypass`` (R, n) if ``flow``, else
-    unused. Returns the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
+    ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` (1 or R,
+    13) the :class:`~mrshock.hydraulics.ValveConstants` of each row as an array (one row for the
+    whole call, or one per row where they vary with the current); ``bypass`` (R, n) if ``flow``,
+    else unused. Returns the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
     """
-    k = valve_constants_from_array(constants)
     speed = 0.0
     for r in range(row_start, row_stop):
         velocity = stroke_velocity[min(r, stroke_velocity.shape[0] - 1)]
@@ -767,7 +809,7 @@ def valve_rows(
         valve_row(
             velocity,
             yield_stress[min(r, yield_stress.shape[0] - 1)],
-            k,
+            valve_constants_from_array(constants[min(r, constants.shape[0] - 1)]),
             scale,
             flow,
             out[r],
@@ -775,6 +817,17 @@ def valve_rows(
             start,
             stop,
         )
+    return speed
+
+
+def valve_points(stroke_velocity, yield_stress, constants, scale, flow, out, bypass):
+    """Kernel: :func:`valve_row` over one 1-D row (the small calls: fewer arguments to type and no
+    reshaping). ``yield_stress`` has 1 or n entries, ``constants`` is one row. Returns the largest
+    |s_dot| [m/s]."""
+    n = stroke_velocity.size
+    speed = largest_magnitude(stroke_velocity, 0, n)
+    k = valve_constants_from_array(constants)
+    valve_row(stroke_velocity, yield_stress, k, scale, flow, out, bypass, 0, n)
     return speed
 
 
@@ -798,16 +851,23 @@ PARALLEL_MIN_POINTS = 200_000
 
 _numpy_seconds = [0.0]
 _NO_BYPASS = np.empty((1, 1))  # the kernel's ``bypass`` when it writes none
+_NO_BYPASS_1D = _NO_BYPASS[0]
+
+
+#: The kernels loaded in this process: kernel -> compiled (a dict lookup, for the small calls).
+_LOADED: dict = {}
 
 
 @functools.cache
 def _kernels(kernel):
     """The compiled form of one of this module's kernels (loaded on first use)."""
-    return compile_kernel(kernel, error_model="numpy", nogil=True)
+    compiled = compile_kernel(kernel, error_model="numpy", nogil=True)
+    _LOADED[kernel] = compiled
+    return compiled
 
 
 def _use_kernel(points: int, call_seconds: float = 5e-5) -> bool:
-    if points >= KERNEL_MIN_POINTS or is_compiled(valve_rows):
+    if points >= KERNEL_MIN_POINTS or valve_rows in _LOADED or valve_points in _LOADED:
         return True
     _numpy_seconds[0] += call_seconds + 6e-8 * points
     return _numpy_seconds[0] > KERNEL_LOAD_SECONDS
@@ -819,15 +879,32 @@ class _Valve:
     def __init__(self, design):
         # parts of the design only, never the design: the cache entry must die with it
         self.field, self.fluid = design.field, design.fluid
+        self.ref = weakref.ref(design)
         # a field from the geometry (circuit, fem) is evaluated on the design itself
-        self.design = None if hasattr(design.field, "evaluate_float") else weakref.ref(design)
+        self.design = None if hasattr(design.field, "evaluate_float") else self.ref
         self.constants = {m: valve_constants(design, m) for m in LOSS_MODELS}
         self.arrays = {m: np.array(k, dtype=float) for m, k in self.constants.items()}
+        #: Hook for a plastic viscosity that varies with the field: a function of the current
+        #: I [A] (float or ndarray) giving mu [Pa s] of the same shape, or None for the fluid's
+        #: constant mu. When set, the constants (C1, C4 and Eq 14's mu) follow each current: one
+        #: row of constants per row of currents in the kernel.
+        self.viscosity_at_current = None
         curve = design.fluid.yield_stress_curve
         self.tau_base = curve.evaluate_float(float(curve.x_range[0]), "field at the poles")
         g, f = design.geometry, design.fluid
         self.reynolds = (g.strut_inner_diameter, f.density, f.plastic_viscosity, g.orifice_diameter)
-        self.last = (math.nan, math.nan)
+        # the orifice Reynolds number is proportional to the speed: below this speed it is laminar
+        # whatever the rounding (warn_if_turbulent decides above it)
+        re_per_speed = abs(
+            reynolds_number_eq6(
+                f.density,
+                f.plastic_viscosity,
+                flow_rate_eq5(g.strut_inner_diameter, 1.0),
+                g.orifice_diameter,
+            )
+        )
+        self.laminar_speed = LAMINAR_REYNOLDS_LIMIT / re_per_speed * (1.0 - 1e-9)
+        self.last = (math.nan, math.nan, None, None)
 
     def yield_stress(self, current: float) -> float:
         """tau_y [Pa] at one float current [A]: :meth:`Design.yield_stress_at_current` by float
@@ -836,21 +913,40 @@ class _Valve:
             return self.last[1]
         if self.design is not None:
             tau = float(self.design().yield_stress_at_current(current))
-            self.last = (current, tau)
-            return tau
-        h = self.field.evaluate_float(current, "current")
-        tau = (
-            self.fluid.initial_yield_stress
-            + self.fluid.yield_stress_curve.evaluate_float(abs(h), "field at the poles")
-            - self.tau_base
-        )
-        self.last = (current, tau)
+        else:
+            h = self.field.evaluate_float(current, "current")
+            tau = (
+                self.fluid.initial_yield_stress
+                + self.fluid.yield_stress_curve.evaluate_float(abs(h), "field at the poles")
+                - self.tau_base
+            )
+        row = np.full(1, tau)
+        self.last = (current, tau, row, row.reshape(()))
         return tau
 
-    def warn_if_turbulent(self, speed: float):
+    def yield_stress_arrays(self, current: float) -> tuple:
+        """tau_y [Pa] at one float current [A] as a 1-entry and a 0-d array (kept with the last
+        current, so that a repeated call allocates nothing)."""
+        self.yield_stress(current)
+        return self.last[2:]
+
+    def constants_rows(self, losses: str, current):
+        """The kernel's constants at ``current`` [A] (float or ndarray): the design's one row
+        (13,) without a viscosity hook, else one row per current (``current.shape + (13,)``)."""
+        if self.viscosity_at_current is None:
+            return self.arrays[losses]
+        mu = self.viscosity_at_current(current)
+        return valve_constants_rows(self.ref(), losses, mu)
+
+    def warn_if_turbulent(self, speed: float, viscosity=None):
         """ModelRangeWarning if the orifice Reynolds number at stroke speed |s_dot| [m/s] (all
-        flow through the orifice, Eq 5, 6) exceeds the laminar limit."""
+        flow through the orifice, Eq 5, 6) exceeds the laminar limit; at plastic viscosity
+        ``viscosity`` [Pa s] if given (the smallest of the call's, with a viscosity hook), else
+        the fluid's."""
         d1, rho, mu, d_o = self.reynolds
+        if viscosity is None and not speed > self.laminar_speed:
+            return
+        mu = mu if viscosity is None else viscosity
         re = abs(reynolds_number_eq6(rho, mu, flow_rate_eq5(d1, speed), d_o))
         if re > LAMINAR_REYNOLDS_LIMIT:
             warnings.warn(
@@ -888,20 +984,65 @@ def _rows(a, shape, full_rows: bool):
     return np.ascontiguousarray(b).reshape(-1, b.shape[-1])
 
 
-def _run_kernel(v, tau, constants, scale, flow, shape):
-    """``valve_rows`` over ``shape``, split over the free cores for large calls:
-    (out, bypass or None, max |s_dot|)."""
+def _outputs(out, shape, flow, inputs):
+    """The kernel's output arrays (out, bypass) of ``shape``: new ones, or the caller's ``out``
+    (an array, or a pair for ``flow``) once checked (InputError naming ``out``), none of them
+    overlapping one of ``inputs`` or each other."""
+    if out is None:
+        return np.empty(shape), np.empty(shape) if flow else None
+    given = tuple(out) if flow and isinstance(out, (tuple, list)) else (out,)
+    for a in given:
+        if not (
+            type(a) is np.ndarray
+            and a.dtype == np.float64
+            and a.shape == shape
+            and a.flags.c_contiguous
+            and a.flags.writeable
+        ):
+            raise InputError(
+                "out",
+                f"{type(a).__name__} {getattr(a, 'dtype', '')}{list(getattr(a, 'shape', ()))}",
+                f"a writeable C-contiguous float64 array of shape {list(shape)}"
+                + (" (a pair of them: Q_o, Q_b)" if flow else ""),
+            )
+    if len(given) != (2 if flow else 1):
+        raise InputError("out", f"{len(given)} arrays", "a pair of arrays (Q_o, Q_b)")
+    others = [*inputs, *given[1:]]
+    if any(np.may_share_memory(given[0], b) for b in others):
+        raise InputError(
+            "out", "an array that overlaps an input or the other output", "its own memory"
+        )
+    return given if flow else (given[0], None)
+
+
+def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
+    """The compiled kernel over ``shape`` into ``out`` (and ``bypass`` if ``flow``), split over the
+    free cores for large calls; ``tau_row`` is ``tau`` as a 1-entry array if it has one entry, else
+    None; ``constants`` (13,) or (R, 13). Returns max |s_dot|."""
     n = shape[-1] if shape else 1
+    if len(shape) == 1 and v.ndim == 1 and tau_row is not None and constants.ndim == 1:
+        if n < PARALLEL_MIN_POINTS or free_cores() == 1:
+            kernel = _LOADED.get(valve_points) or _kernels(valve_points)
+            v = v if v.flags.c_contiguous else np.ascontiguousarray(v)
+            return kernel(
+                v,
+                tau_row,
+                constants,
+                scale,
+                flow,
+                out,
+                _NO_BYPASS_1D if bypass is None else bypass,
+            )
     rows = math.prod(shape[:-1]) if shape else 1
     vr = _rows(v, shape, full_rows=True)
     tr = _rows(tau, shape, full_rows=False)
-    out = np.empty((rows, n))
-    bypass = np.empty((rows, n)) if flow else _NO_BYPASS
+    kr = constants.reshape(-1, constants.shape[-1])
+    out = out.reshape(rows, n)
+    bypass = _NO_BYPASS if bypass is None else bypass.reshape(rows, n)
     kernel = _kernels(valve_rows)
     threads = free_cores() if out.size >= PARALLEL_MIN_POINTS else 1
     if threads == 1:
-        speed = kernel(vr, tr, constants, scale, flow, out, bypass, 0, rows, 0, n)
-        return out.reshape(shape), bypass.reshape(shape) if flow else None, speed
+        return kernel(vr, tr, kr, scale, flow, out, bypass, 0, rows, 0, n)
     if n >= rows:  # split the columns, else the rows
         parts = [(0, rows, n * p // threads, n * (p + 1) // threads) for p in range(threads)]
     else:
@@ -909,7 +1050,7 @@ def _run_kernel(v, tau, constants, scale, flow, shape):
     tops = [0.0] * threads
 
     def run(p):
-        tops[p] = kernel(vr, tr, constants, scale, flow, out, bypass, *parts[p])
+        tops[p] = kernel(vr, tr, kr, scale, flow, out, bypass, *parts[p])
 
     workers = [threading.Thread(target=run, args=(p,)) for p in range(1, threads)]
     for w in workers:
@@ -917,21 +1058,22 @@ def _run_kernel(v, tau, constants, scale, flow, shape):
     run(0)
     for w in workers:
         w.join()
-    speed = max(tops, key=lambda x: x if x == x else math.inf)
-    return out.reshape(shape), bypass.reshape(shape) if flow else None, speed
+    return max(tops, key=lambda x: x if x == x else math.inf)
 
 
 #: What :func:`_evaluate` returns: P1 - P2 [Pa], F_d [N] (Eq 3), or (Q_o, Q_b) [m^3/s].
 PRESSURE, FORCE, SPLIT = "pressure", "force", "split"
 
 
-def _evaluate(design, stroke_velocity, current, losses, output):
-    """The valve's ``output`` (PRESSURE, FORCE or SPLIT) over stroke velocity and current."""
+def _evaluate(design, stroke_velocity, current, losses, output, out=None):
+    """The valve's ``output`` (PRESSURE, FORCE or SPLIT) over stroke velocity and current, into
+    ``out`` if given (see :func:`pressure_drop`)."""
     if type(design) is not Design:
         design = as_design(design)
     valve = _valve(design)
     k = valve.constants.get(losses) or valve.constants[loss_model(losses)]
-    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS:
+    hook = valve.viscosity_at_current
+    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS and out is None:
         v, i = float(stroke_velocity), float(current)
         if not (math.isfinite(v) and math.isfinite(i)):
             finite_array(v, "stroke_velocity")
@@ -939,11 +1081,15 @@ def _evaluate(design, stroke_velocity, current, losses, output):
         if abs(v) > MAX_STROKE_VELOCITY:
             stroke_velocity_array(v)  # raises the InputError
         tau = valve.yield_stress(i)
-        if is_compiled(valve_scalar) or _use_kernel(1, 4e-6):
-            dp, qo = _kernels(valve_scalar)(v, tau, valve.arrays[losses])
+        row = valve.constants_rows(losses, i)
+        scalar = _LOADED.get(valve_scalar)
+        if scalar is None and _use_kernel(1, 4e-6):
+            scalar = _kernels(valve_scalar)
+        if scalar is not None:
+            dp, qo = scalar(v, tau, row)
         else:
-            dp, qo = valve_point(v, tau, k)
-        valve.warn_if_turbulent(abs(v))
+            dp, qo = valve_point(v, tau, k if hook is None else ValveConstants(*row.tolist()))
+        valve.warn_if_turbulent(abs(v), None if hook is None else float(hook(i)))
         if output == PRESSURE:
             return dp
         if output == FORCE:
@@ -953,44 +1099,66 @@ def _evaluate(design, stroke_velocity, current, losses, output):
         i = float(current)
         if not math.isfinite(i):
             finite_array(i, "current")
-        tau = np.asarray(valve.yield_stress(i))
+        tau_row, tau = valve.yield_stress_arrays(i)
     else:
-        tau = design.yield_stress_at_current(finite_array(current, "current"))
-    try:
-        v = np.asarray(stroke_velocity, dtype=float)
-    except (TypeError, ValueError):
-        v = finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
+        i = finite_array(current, "current")
+        tau = design.yield_stress_at_current(i)
+        tau_row = tau.reshape(1) if tau.size == 1 else None
+    if type(stroke_velocity) is np.ndarray and stroke_velocity.dtype == np.float64:
+        v = stroke_velocity
+    else:
+        try:
+            v = np.asarray(stroke_velocity, dtype=float)
+        except (TypeError, ValueError):
+            v = finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     shape = _shape(v, tau)
     size = v.size if shape == v.shape else math.prod(shape)
-    if _use_kernel(size):
+    flow = output == SPLIT
+    constants = valve.arrays[losses]
+    if hook is not None and np.ndim(i) == 0:
+        constants = valve.constants_rows(losses, i)
+    elif hook is not None:
+        # one row of constants per row of currents; currents along the last axis would need them
+        # per point, which the numpy path below takes
+        i_rows = _rows(i, shape, full_rows=False)
+        constants = valve.constants_rows(losses, i_rows[:, 0]) if i_rows.shape[1] == 1 else None
+    if constants is not None and _use_kernel(size):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
-        out, bypass, speed = _run_kernel(
-            v, tau, valve.arrays[losses], scale, output == SPLIT, shape
-        )
+        result, bypass = _outputs(out, shape, flow, (v, tau))
+        speed = _run_kernel(v, tau, tau_row, constants, scale, flow, shape, result, bypass)
         if not math.isfinite(speed):
             finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     else:
         v = finite_array(stroke_velocity, "stroke_velocity")
-        dp, qo = valve_point(v, tau, k)
-        out = qo if output == SPLIT else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
-        out = np.broadcast_to(out, shape)
-        bypass = flow_rate_eq5(k.D1, v) - out if output == SPLIT else None
+        kc = (
+            k
+            if hook is None
+            else ValveConstants(*np.moveaxis(valve.constants_rows(losses, i), -1, 0))
+        )
+        dp, qo = valve_point(v, tau, kc)
+        value = qo if flow else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
+        result, bypass = _outputs(out, shape, flow, (v, tau))
+        np.copyto(result, np.broadcast_to(value, shape))
+        if flow:
+            np.copyto(bypass, flow_rate_eq5(k.D1, v) - result)
         speed = float(np.max(np.abs(v))) if size else 0.0
     if speed > MAX_STROKE_VELOCITY:
         stroke_velocity_array(v)  # raises the InputError
     if size:
-        valve.warn_if_turbulent(speed)
-    return (_out(out), _out(bypass)) if output == SPLIT else _out(out)
+        valve.warn_if_turbulent(speed, None if hook is None else float(np.min(hook(i))))
+    if out is not None:
+        return out
+    return (_out(result), _out(bypass)) if flow else _out(result)
 
 
 _FLOATS = (float, int)
 
 
 def _out(a):
-    return float(a) if np.ndim(a) == 0 else a
+    return float(a) if a.ndim == 0 else a
 
 
-def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total"):
+def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
     """Pressure drop P1 - P2 [Pa] of the MR valve.
 
     Parameters
@@ -1005,34 +1173,44 @@ def pressure_drop(design, stroke_velocity, current=0.0, losses: str = "total"):
     losses : {"total", "major"}
         ``"total"``: major + minor + yield (Eq 31, the paper's model). ``"major"``: major + yield
         only (Eq 33, the conventional model).
+    out : ndarray, optional
+        Where to write the result [Pa]: a writeable C-contiguous float64 array of the broadcast
+        shape of velocity and current. Nothing is allocated then (repeated large calls need no
+        fresh memory, whose first touch costs about as much as the evaluation).
 
     Returns
     -------
     float or ndarray
-        P1 - P2 [Pa], with the sign of the velocity.
+        P1 - P2 [Pa], with the sign of the velocity (``out`` if given).
 
     Raises
     ------
     InputError
-        NaN or infinite velocity or current; unknown ``losses``.
+        NaN or infinite velocity or current; unknown ``losses``; an ``out`` that is not a
+        writeable C-contiguous float64 array of the broadcast shape.
     RangeError
         Current outside the field curve's range (never extrapolated).
     """
-    return _evaluate(design, stroke_velocity, current, losses, PRESSURE)
+    return _evaluate(design, stroke_velocity, current, losses, PRESSURE, out)
 
 
-def flow_split(design, stroke_velocity, current=0.0, losses: str = "total"):
+def flow_split(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
     """Orifice and bypass flow rates (Q_o, Q_b) [m^3/s]; Q_o + Q_b = Q (Eq 5).
 
     In compression all flow passes the orifice (Q_b = 0). In rebound they share the pressure drop
-    (Eq 24 / 28); Q_o = 0 when the orifice is blocked up (§2.4).
+    (Eq 24 / 28); Q_o = 0 when the orifice is blocked up (§2.4). Arguments as for
+    :func:`pressure_drop`; ``out``, if given, is a pair of arrays (Q_o, Q_b) to write into. One
+    evaluation (a velocity and a current) gives two numbers, so new output takes 16 bytes per
+    evaluation; with ``out`` none.
     """
-    return _evaluate(design, stroke_velocity, current, losses, SPLIT)
+    return _evaluate(design, stroke_velocity, current, losses, SPLIT, out)
 
 
-def damping_force(design, stroke_velocity, current=0.0, losses: str = "total"):
-    """Damping force F_d [N] = (pi/4) D_1^2 (P1 - P2) (Eq 3, 32 for "total", 34 for "major")."""
-    return _evaluate(design, stroke_velocity, current, losses, FORCE)
+def damping_force(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
+    """Damping force F_d [N] = (pi/4) D_1^2 (P1 - P2) (Eq 3, 32 for "total", 34 for "major").
+
+    Arguments as for :func:`pressure_drop` (``out`` receives F_d [N])."""
+    return _evaluate(design, stroke_velocity, current, losses, FORCE, out)
 
 
 def controllable_force(design, stroke_velocity, current, losses: str = "total"):
@@ -1064,8 +1242,6 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
         A negative stroke velocity (rebound has no such split in the paper).
     """
     design = as_design(design)
-    from .errors import InputError
-
     v = stroke_velocity_array(stroke_velocity)
     if np.any(v < 0):
         raise InputError(
