@@ -74,12 +74,23 @@ def main():
         )
     t_fit, _ = best_of(
         lambda: identify_damper(
-            design, traces, valve="symmetric", bootstrap=0, baselines=("bingham",)
+            design,
+            traces,
+            params=("mu", "tau_y"),
+            valve="symmetric",
+            bootstrap=0,
+            baselines=("bingham",),
         ),
         repeat=1,
     )
     print(f"fit mu, tau_y per current + Bingham, 5 files x 5000 samples: {t_fit:.2f} s")
     print(f"  ({t_fit / len(traces) * 1e3:.0f} ms per file)")
+    t_k, _ = best_of(
+        lambda: identify_damper(design, traces, valve="symmetric", bootstrap=0, baselines=False),
+        repeat=1,
+    )
+    print(f"fit mu, tau_y, k_h (chamber compliance) per current: {t_k:.2f} s")
+    print(f"  ({t_k / t_fit:.2f} x the rigid valve's fit with its Bingham baseline)")
 
 
 if __name__ == "__main__":

@@ -14,6 +14,7 @@ from hypothesis import strategies as st
 import mrshock
 from mrshock.analysis.damper import (
     bouc_wen_force,
+    compliant_force,
     equivalent_valve,
     fit_baselines,
     identify_damper,
@@ -90,6 +91,66 @@ def test_bouc_wen_kernel_against_solve_ivp(spencer):
     assert np.max(np.abs(f - ref)) < 5e-3 * np.max(np.abs(ref))
 
 
+def test_compliance_of_a_linear_valve_is_maxwells_exact_solution():
+    """With a linear valve F_valve = c s_dot the compliance model is a Maxwell element,
+    dF/dt = k (v - F / c); along v = V cos(w t) from F(0) = c V its exact solution is
+    F = c V / (1 + (w T)^2) (cos w t + w T sin w t) + c V (w T)^2 / (1 + (w T)^2) exp(-t / T),
+    T = c / k. The kernel (trapezoidal, exact per-step solve, sub-stepped) within 0.3 % of peak."""
+    c, k, big_v, w = 2000.0, 4e5, 0.1, 2 * math.pi * 2.0
+    t = np.arange(0, 2.0, 1e-3)
+    v = big_v * np.cos(w * t)
+    f = compliant_force(lambda s: c * s, t, v, k)
+    tau = c / k
+    wt = w * tau
+    exact = c * big_v / (1 + wt**2) * (np.cos(w * t) + wt * np.sin(w * t))
+    exact += c * big_v * wt**2 / (1 + wt**2) * np.exp(-t / tau)
+    assert np.max(np.abs(f - exact)) < 3e-3 * c * big_v
+
+
+def test_compliance_below_yield_is_a_spring(kang):
+    """Started at rest below the yield force, the valve passes (almost) no flow: F = k_h x, the
+    pre-yield stiffness, exactly as long as k_h x stays below the valve's yield force."""
+    k = 2e6
+    t = np.arange(0, 0.5, 1e-3)
+    x = 5e-5 * (1 - np.cos(2 * math.pi * t))  # k x <= 200 N
+
+    def valve(v):
+        return model_force(kang, v, 1.0, "symmetric")
+
+    assert valve(np.array([1e-6]))[0] > 500.0  # the yield force at 1 A is above k x
+    f = compliant_force(valve, t, 2 * math.pi * 5e-5 * np.sin(2 * math.pi * t), k)
+    np.testing.assert_allclose(f, k * x, atol=2e-3 * k * x.max())
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    current=st.floats(0.0, 1.0),
+    amp=st.floats(2e-3, 2e-2),
+    freq=st.floats(0.5, 5.0),
+    log_k=st.floats(5.0, 7.0),
+)
+def test_compliance_dissipates_and_tends_to_the_rigid_valve(kang, current, amp, freq, log_k):
+    """Over whole cycles of a sine the compliant damper dissipates energy (integral of F dx > 0,
+    a spring in series with a dissipative valve), and its force tends to the rigid valve's as
+    k_h -> infinity (continuity in k_h; away from the reversals, where the rigid Bingham force
+    jumps by twice the yield force within one sample)."""
+    t = np.arange(0, 3 / freq, 1 / (200 * freq))
+    w = 2 * math.pi * freq
+    x, v = amp * np.sin(w * t), amp * w * np.cos(w * t)
+
+    def valve(s):
+        return model_force(kang, s, current, "symmetric")
+
+    f = compliant_force(valve, t, v, 10**log_k)
+    last = t >= 1 / freq
+    energy = np.sum((0.5 * (f[1:] + f[:-1]) * np.diff(x))[last[1:]])
+    assert energy > 0
+    rigid = valve(v)
+    stiff = compliant_force(valve, t, v, 1e12)
+    away = last & (np.abs(v) > 0.01 * amp * w)
+    assert np.max(np.abs(stiff - rigid)[away]) < 1e-3 * np.max(np.abs(rigid))
+
+
 def _damper_trace(design, current, mu, tau, rate=500.0, freq=1.0, amp=0.01, noise=5.0, seed=0):
     """A sine damper test whose force is exact Bingham slit flow (not the fitted Yang's c) through
     the design's orifice at plastic viscosity ``mu`` and pole yield stress ``tau``, read through a
@@ -129,7 +190,9 @@ def test_fit_of_data_from_another_model(kang):
     traces = [
         _damper_trace(kang, i, mu, tau, seed=k) for k, (i, (mu, tau)) in enumerate(truth.items())
     ]
-    res = identify_damper(kang, traces, valve="symmetric", bootstrap=40, baselines=("bingham",))
+    res = identify_damper(
+        kang, traces, ("mu", "tau_y"), valve="symmetric", bootstrap=40, baselines=("bingham",)
+    )
     assert [g.current for g in res.groups] == [0.5, 1.0]
     for g in res.groups:
         mu, tau = truth[g.current]
@@ -143,6 +206,50 @@ def test_fit_of_data_from_another_model(kang):
     s = res.summary()
     assert s["files"][0]["peak force [N]"] > 0 and "all_files_rms [% of peak]" in s
     assert res.curves["mu"]["value"][1] > res.curves["mu"]["value"][0]  # mu(I) rises
+
+
+def test_fit_of_compliant_data_from_another_valve(kang):
+    """Data made with chamber compliance (k_h = 3e6 N/m) behind exact Bingham slit flow (not
+    Yang's c), with noise: the default symmetric fit (mu, tau_y, k_h) recovers k_h within 15 %
+    and mu within 10 %, and beats both the rigid valve and the Bingham baseline."""
+    g = kang.geometry
+    area = math.pi / 4 * g.strut_inner_diameter**2
+    w = math.pi * g.orifice_diameter
+    mu, tau, k = 1.2, 4000.0, 3e6
+
+    def slit_force(v):
+        q = area * v
+        dp = bingham_slit_pressure_drop(q, w, g.orifice_gap, g.pole_length_sum, mu, tau)
+        dp += bingham_slit_pressure_drop(
+            q, w, g.orifice_gap, g.valve_length - g.pole_length_sum, mu, 166.3
+        )
+        return area * dp
+
+    t = np.arange(0, 3.0, 1e-3)
+    x = 0.01 * np.sin(4 * math.pi * t)
+    v = 0.04 * math.pi * np.cos(4 * math.pi * t)
+    f = compliant_force(slit_force, t, v, k) + 5 * np.random.default_rng(3).standard_normal(t.size)
+    tr = Trace(
+        time=t,
+        stroke=x,
+        stroke_velocity=v,
+        force=f,
+        current=np.full(t.size, 0.5),
+        meta={"notes": []},
+    )
+    res = identify_damper(
+        kang, [tr], bootstrap=0, baselines=("bingham",), velocity_method="measured"
+    )
+    (fit,) = res.groups
+    assert fit.params == ("mu", "tau_y", "k_h")
+    assert fit.values["k_h"] == pytest.approx(k, rel=0.15)
+    assert fit.values["mu"] == pytest.approx(mu, rel=0.10)
+    rigid = identify_damper(
+        kang, [tr], ("mu", "tau_y"), bootstrap=0, baselines=False, velocity_method="measured"
+    )
+    (row,), (rigid_row,) = res.files, rigid.files
+    key = "rms [% of peak], mrshock symmetric"
+    assert row[key] < rigid_row[key] and row[key] < row["rms [% of peak], bingham"]
 
 
 def test_bingham_baseline_is_least_squares(kang):
@@ -187,7 +294,7 @@ def test_every_measured_file_loads_and_its_quirks_pass():
 
 
 def _fit_measured(pattern, baselines):
-    """The symmetric valve fitted to the measured files, mu and tau_y per file, at defaults."""
+    """The symmetric valve fitted to the measured files, per file, at defaults (mu, tau_y, k_h)."""
     from mrshock.analysis import read_trace
 
     traces = [read_trace(f) for f in sorted(DATA.glob(pattern))]
@@ -203,9 +310,10 @@ def _fit_measured(pattern, baselines):
 
 @needs_data
 def test_measured_damper_symmetric_valve_against_bingham():
-    """Done-when of issue 13: per file (grouped by file), the symmetric valve with its own mu and
-    tau_y (mu(I): field-dependent viscosity) within 0.5 points of the Bingham baseline's RMS force
-    error in % of peak force on every file, and better over all files."""
+    """Done-when of issue 13: per file (grouped by file), the symmetric valve with its own mu,
+    tau_y and chamber stiffness k_h (mu(I): field-dependent viscosity) within 0.5 points of the
+    Bingham baseline's RMS force error in % of peak force on every file, and better over all
+    files."""
     res = _fit_measured("*_*A.csv", ("bingham",))
     model = np.array([r["rms [% of peak], mrshock symmetric"] for r in res.files])
     bingham = np.array([r["rms [% of peak], bingham"] for r in res.files])
@@ -216,8 +324,9 @@ def test_measured_damper_symmetric_valve_against_bingham():
 @needs_data
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 13.7-20.7 % of peak force (symmetric valve, mu and tau_y per file; Spencer's "
-    "model 2.7-4.6 %): a Bingham valve has no pre-yield hysteresis, which dominates these loops",
+    reason="measured 8.9-18.4 % of peak force (symmetric valve with chamber compliance, mu, tau_y "
+    "and k_h per file; 13.7-20.7 % rigid; 4.6-7.3 % with a Herschel-Bulkley index n too; Spencer's "
+    "model 2.7-4.6 %): the rounded knee and the two-step force reversal of these loops",
 )
 def test_raw_files_within_two_percent_of_peak():
     res = _fit_measured("raw_*A.csv", False)

@@ -18,6 +18,23 @@ Valves (``valve=``):
   gamma_w = 6 |Q| / (pi D_o t_o^2) of slit flow; mu is then the viscosity at 1000 s^-1 [Pa s]. Not in the
   paper.
 
+Chamber compliance (``stiffness=``, the fitted ``k_h``; not in the paper, an option for either
+valve): the pressure P = P1 - P2 across the piston is a state of the compressible fluid in the
+chambers. Mass conservation with the fluid's effective bulk modulus K_eff (fluid, entrained air,
+hose and cylinder compliance) over the chamber volume V gives
+
+    dP/dt = (K_eff / V) (A s_dot - Q(P)),  F = A P,  so  dF/dt = k_h (s_dot - v_valve(F)),
+    k_h = K_eff A^2 / V [N/m],
+
+with A = (pi/4) D_1^2 (Eq 3) and v_valve the inverse of the valve's monotonic rigid force
+F_valve(s_dot) (Eq 3 of the valve's drop): below the yield force the valve passes no flow and the
+fluid column is a spring, so the force lags the velocity at each reversal and rolls off at low
+speed, the loops real MR dampers show. This is the fluid-compressibility form used by Yang,
+Spencer, Jung and Carlson 2004 ("Dynamic modeling of large-scale magnetorheological damper
+systems", J. Eng. Mech. 130(9), 1107-1114); Wang and Liao 2011 (Smart Mater. Struct. 20, 023001)
+review it beside Spencer's phenomenological model. As k_h -> infinity it is the rigid valve.
+:func:`compliant_force` integrates it along the measured velocity (:func:`_compliance_kernel`).
+
 Baselines fitted to the same samples (:func:`fit_baselines`):
 
 - Bingham: F = c s_dot + F_y sgn(s_dot) (linear least squares).
@@ -157,6 +174,117 @@ def model_force(
     if gas_pressure is not None:
         force = force + pneumatic_force_eq4(design.geometry.piston_outer_diameter, gas_pressure)
     return force
+
+
+# ---------------------------------------------------------------------------------------------
+# Chamber compliance
+
+#: Rigid valve force table for the compliance model: speeds from 1e-5 to 10 times the test's peak
+#: (geometric), both signs, and an (s_dot = 1e-7 peak) point just past the yield force.
+_TABLE_POINTS = 240
+
+
+def valve_force_table(force_of_velocity, peak_velocity: float):
+    """The rigid valve's force F_valve(s_dot) [N] tabulated for inversion: (forces, velocities),
+    both increasing, odd grid in s_dot [m/s] up to 10 times ``peak_velocity`` and extended
+    linearly (last slope) to 1000 times it. InputError if the valve's force is not increasing in
+    s_dot (the compliance model needs its inverse)."""
+    peak = max(float(peak_velocity), 1e-6)
+    pos = np.concatenate([[1e-7 * peak], np.geomspace(1e-5 * peak, 10 * peak, _TABLE_POINTS)])
+    v = np.concatenate([-pos[::-1], [0.0], pos])
+    f = np.asarray(force_of_velocity(v), dtype=float)
+    f = f - f[pos.size]  # the valve carries no force at rest (the gas force is added apart)
+    if not np.all(np.diff(f) > 0):
+        k = int(np.argmin(np.diff(f)))
+        raise InputError(
+            "stiffness",
+            f"valve force {f[k + 1]:.6g} N at {v[k + 1]:.3g} m/s after {f[k]:.6g} N at {v[k]:.3g} m/s",
+            "a valve force rising with speed (the compliance model inverts it)",
+        )
+    far = 1000 * peak
+    lo = f[0] - (f[1] - f[0]) / (v[1] - v[0]) * (v[0] + far)
+    hi = f[-1] + (f[-1] - f[-2]) / (v[-1] - v[-2]) * (far - v[-1])
+    return np.concatenate([[lo], f, [hi]]), np.concatenate([[-far], v, [far]])
+
+
+def _compliance_kernel(v, dt, forces, speeds, stiffness, substeps, f0, out):
+    """dF/dt = k_h (v - v_valve(F)) along samples v [m/s] at interval dt [s] (module docstring).
+
+    v_valve is the piecewise-linear inverse of the table (forces [N], speeds [m/s], both
+    increasing); v is linear between samples. Trapezoidal rule with ``substeps`` steps per
+    sample; each step's implicit equation F + a v_valve(F) = b (a = h k_h / 2) is monotone in F
+    and piecewise linear, so it is solved exactly: a bisection over the table's nodes finds the
+    segment, a linear solve the point. out[i] = F [N] at sample i; F(0) = f0.
+    """
+    m = forces.size
+    f = f0
+    lo, hi = 0, m - 1
+    while hi - lo > 1:  # v_valve(f0)
+        mid = (lo + hi) // 2
+        if forces[mid] <= f:
+            lo = mid
+        else:
+            hi = mid
+    s = (f - forces[lo]) / (forces[hi] - forces[lo])
+    g = speeds[lo] + s * (speeds[hi] - speeds[lo])
+    out[0] = f
+    h = dt / substeps
+    a = 0.5 * h * stiffness
+    for i in range(v.size - 1):
+        dv = (v[i + 1] - v[i]) / substeps
+        for j in range(substeps):
+            b = f + a * (2.0 * v[i] + (2 * j + 1) * dv - g)
+            lo, hi = 0, m - 1
+            while hi - lo > 1:
+                mid = (lo + hi) // 2
+                if forces[mid] + a * speeds[mid] <= b:
+                    lo = mid
+                else:
+                    hi = mid
+            p0 = forces[lo] + a * speeds[lo]
+            s = (b - p0) / (forces[hi] + a * speeds[hi] - p0)
+            f = forces[lo] + s * (forces[hi] - forces[lo])
+            g = speeds[lo] + s * (speeds[hi] - speeds[lo])
+        out[i + 1] = f
+
+
+def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
+    """Damper force [N] with chamber compliance (module docstring): dF/dt = k_h (s_dot -
+    v_valve(F)), F(t_0) = F_valve(s_dot(t_0)).
+
+    Parameters
+    ----------
+    force_of_velocity : callable
+        The rigid valve's force [N] at an array of s_dot [m/s] (e.g. :func:`model_force` without
+        the gas force), increasing in s_dot.
+    time : array_like
+        t [s], uniformly sampled.
+    stroke_velocity : array_like
+        s_dot [m/s] at ``time``.
+    stiffness : float
+        k_h = K_eff A^2 / V [N/m], the fluid column's stiffness.
+
+    Returns
+    -------
+    numpy.ndarray
+        F [N] at ``time``.
+    """
+    from .velocity import uniform_step
+
+    if not (np.isfinite(stiffness) and stiffness > 0):
+        raise InputError("stiffness", stiffness, "a positive stiffness k_h [N/m]")
+    v = np.ascontiguousarray(stroke_velocity, dtype=float)
+    dt = uniform_step(time)
+    forces, speeds = valve_force_table(force_of_velocity, float(np.max(np.abs(v))))
+    # sub-steps: at most half the shortest relaxation time (dF/dv) / k_h of the table's segments
+    slope = np.min(np.diff(forces) / np.diff(speeds))
+    substeps = int(min(200, max(1, math.ceil(2.0 * dt * stiffness / slope))))
+    f0 = float(np.interp(v[0], speeds, forces))
+    out = np.empty(v.size)
+    compile_kernel(_compliance_kernel)(
+        v, float(dt), forces, speeds, float(stiffness), substeps, f0, out
+    )
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -301,8 +429,12 @@ def fit_baselines(time, displacement, velocity, force, mask=None, models=BASELIN
 DAMPER_PARAMETERS = {
     "tau_y": ("Pa", (0.0, 1e6)),
     "n": ("-", (0.1, 2.0)),
+    "k_h": ("N/m", (1e3, 1e11)),
 }
 GROUPINGS = ("current", "file", "none")
+#: Parameters fitted by default per valve. The symmetric valve's include the chamber compliance
+#: k_h: on every one of the 35 measured UTFSM files it lowers the RMS force error (docs/damper_tests.md).
+DEFAULT_PARAMETERS = {"symmetric": ("mu", "tau_y", "k_h"), "paper": ("mu", "tau0")}
 
 
 @dataclass
@@ -431,36 +563,56 @@ def _blocks(velocity: np.ndarray) -> np.ndarray:
 
 
 class _GroupModel:
-    """The model force of one group as a function of the fitted parameter vector."""
+    """The model force of one group's samples as a function of the fitted parameter vector.
 
-    def __init__(self, design, names, valve, losses, gas_pressure, lo, hi, x_scale):
+    ``series`` are the group's tests (dicts with "trace", "v", "mask", "current"); the force is
+    that of the masked samples, concatenated. With ``k_h`` fitted, each test is integrated over
+    all its samples (the compliance state needs its history) and then masked.
+    """
+
+    def __init__(self, design, names, valve, losses, gas_pressure, lo, hi, x_scale, series):
         self.design, self.names, self.valve, self.losses = design, names, valve, losses
         self.gas_pressure, self.lo, self.hi, self.x_scale = gas_pressure, lo, hi, x_scale
+        self.series = series
 
-    def force(self, x, v, cur):
+    def test_force(self, x, s, masked=True):
+        """Model force [N] of one test ``s`` (its masked samples, or all)."""
         from ..identification import PARAMETERS, apply_parameters
 
         vals = dict(zip(self.names, x))
         dparams = {p: vals[p] for p in self.names if p in PARAMETERS}
-        if "tau_y" in vals and "tau0" not in vals and np.all(np.asarray(cur) == 0):
+        if "tau_y" in vals and "tau0" not in vals and s["current"] == 0:
             dparams["tau0"] = vals["tau_y"]  # without field the fluid's yield stress is tau_0
         d = apply_parameters(self.design, dparams) if dparams else self.design
-        return model_force(
-            d,
-            v,
-            cur,
-            self.valve,
-            self.losses,
-            yield_stress=vals.get("tau_y"),
-            flow_index=vals.get("n", 1.0),
-            gas_pressure=self.gas_pressure,
-        )
 
-    def solve(self, x0, v, cur, meas, max_nfev=None):
+        def force(v, gas=self.gas_pressure):
+            return model_force(
+                d,
+                v,
+                s["current"],
+                self.valve,
+                self.losses,
+                yield_stress=vals.get("tau_y"),
+                flow_index=vals.get("n", 1.0),
+                gas_pressure=gas,
+            )
+
+        if "k_h" not in vals:
+            return force(s["v"][s["mask"]] if masked else s["v"])
+        f = compliant_force(lambda v: force(v, None), s["trace"].time, s["v"], vals["k_h"])
+        if self.gas_pressure is not None:
+            f = f + pneumatic_force_eq4(d.geometry.piston_outer_diameter, self.gas_pressure)
+        return f[s["mask"]] if masked else f
+
+    def force(self, x):
+        return np.concatenate([self.test_force(x, s) for s in self.series])
+
+    def solve(self, x0, meas, sel=None, max_nfev=None):
         from scipy.optimize import least_squares
 
+        sel = slice(None) if sel is None else sel
         return least_squares(
-            lambda x: self.force(x, v, cur) - meas,
+            lambda x: self.force(x)[sel] - meas[sel],
             np.clip(x0, self.lo, self.hi),
             bounds=(self.lo, self.hi),
             x_scale=self.x_scale,
@@ -472,7 +624,7 @@ class _GroupModel:
 def identify_damper(
     design,
     traces,
-    params=("mu", "tau_y"),
+    params=None,
     valve: str = "symmetric",
     grouping: str = "current",
     windows=(),
@@ -494,10 +646,13 @@ def identify_damper(
         Geometry, fluid and losses held fixed; start values.
     traces : sequence of Trace
         Damper tests (``trace.kind == "damper"``), each at a constant current.
-    params : sequence of str
-        Design parameters (:data:`mrshock.identification.PARAMETERS`: mu, tau0, k_oc, ...) and,
+    params : sequence of str, optional
+        Default :data:`DEFAULT_PARAMETERS` of the valve. Design parameters
+        (:data:`mrshock.identification.PARAMETERS`: mu, tau0, k_oc, ...) and,
         with ``valve="symmetric"``, ``tau_y`` (yield stress in the poles at the group's current
-        [Pa]) and ``n`` (Herschel-Bulkley flow index [-]). Each is fitted once per group: with
+        [Pa]) and ``n`` (Herschel-Bulkley flow index [-]); with either valve ``k_h``, the
+        chamber compliance's stiffness K_eff A^2 / V [N/m] (:func:`compliant_force`; started at
+        the peak force over 5 % of the stroke amplitude). Each is fitted once per group: with
         ``grouping="current"`` mu(I) is the field-dependent plastic viscosity.
     valve : {"symmetric", "paper"}
     grouping : {"current", "file", "none"}
@@ -535,10 +690,10 @@ def identify_damper(
         raise InputError("grouping", grouping, f"one of {list(GROUPINGS)}")
     traces = traces_of_kind(traces, "damper", "damper tests (a force column)")
     names = []
-    for p in params:
+    for p in DEFAULT_PARAMETERS[valve] if params is None else params:
         p = p.strip()
         if p in DAMPER_PARAMETERS:
-            if valve != "symmetric":
+            if valve != "symmetric" and p != "k_h":
                 raise InputError("params", p, 'valve="symmetric" (tau_y, n are its parameters)')
             names.append(p)
         else:
@@ -584,6 +739,15 @@ def identify_damper(
             return float(design.yield_stress_at_current(group[0]["current"]))
         if p == "n":
             return 1.0
+        if p == "k_h":  # the force reverses within 5 % of the stroke amplitude
+            return float(
+                np.median(
+                    [
+                        np.max(np.abs(s["trace"].force)) / (0.025 * np.ptp(s["trace"].stroke))
+                        for s in group
+                    ]
+                )
+            )
         return current_value(design, p)
 
     def bound(p):
@@ -595,7 +759,6 @@ def identify_damper(
     rng = np.random.default_rng(seed)
     for group in groups:
         v = np.concatenate([s["v"][s["mask"]] for s in group])
-        cur = np.concatenate([np.full(int(s["mask"].sum()), s["current"]) for s in group])
         meas = np.concatenate([s["trace"].force[s["mask"]] for s in group])
         block = np.concatenate(
             [_blocks(s["v"])[s["mask"]] + 1000000 * k for k, s in enumerate(group)]
@@ -607,13 +770,11 @@ def identify_damper(
         x_scale = np.where(x_start != 0, np.abs(x_start), np.maximum((hi - lo) * 1e-3, 1e-12))
         x_start = np.clip(x_start, lo + 1e-9 * x_scale, hi - 1e-9 * x_scale)
 
-        gm = _GroupModel(design, names, valve, losses, gas_pressure, lo, hi, x_scale)
-        sol = gm.solve(x_start, v, cur, meas)
+        gm = _GroupModel(design, names, valve, losses, gas_pressure, lo, hi, x_scale, group)
+        sol = gm.solve(x_start, meas)
         iv = _intervals(names, sol, block, confidence)
         boot = block_bootstrap(
-            lambda sel, gm=gm, sol=sol, v=v, cur=cur, meas=meas: (
-                gm.solve(sol.x, v[sel], cur[sel], meas[sel], max_nfev=100).x
-            ),
+            lambda sel, gm=gm, sol=sol, meas=meas: gm.solve(sol.x, meas, sel, max_nfev=100).x,
             names,
             block,
             bootstrap,
@@ -654,7 +815,7 @@ def identify_damper(
         )
         for s in group:
             tr = s["trace"]
-            model = gm.force(sol.x, s["v"], np.full(s["v"].size, s["current"]))
+            model = gm.test_force(sol.x, s, masked=False)
             s["model"] = model
             m = s["mask"]
             peak = float(np.max(np.abs(tr.force[m])))

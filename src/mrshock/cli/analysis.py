@@ -292,10 +292,11 @@ def fit(
             help="Parameters, comma separated: mu [Pa s], tau0 [Pa], k_oc, k_or, k_br [-], "
             "field_scale [-] (or design paths such as fluid.plastic_viscosity); damper tests "
             "with --valve symmetric also tau_y [Pa] (yield stress in the poles at the group's "
-            "current) and n [-] (Herschel-Bulkley flow index); rig fields of the drop simulator "
+            "current) and n [-] (Herschel-Bulkley flow index), with either valve k_h [N/m] "
+            "(chamber compliance, K_eff A^2 / V); rig fields of the drop simulator "
             "as rig.<field> [SI], e.g. rig.friction [N], rig.charge_pressure [Pa]. Default: "
             "drop tests mu,tau0 and k_oc where the minor loss is >= 10 % of the pressure drop at "
-            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y)."
+            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y,k_h)."
         ),
     ] = None,
     out: Annotated[
@@ -386,15 +387,13 @@ def fit(
 
         if loss != "linear":
             raise InputError("--loss", loss, "linear for damper tests (robust losses: drop tests)")
-        if not names:
-            names = ["mu", "tau_y"] if valve == "symmetric" else ["mu", "tau0"]
         out = _fit_outputs(out, force, inputs, (".json", ".md", ".damper.png"))
         with _progress() as bar:
             bar.add_task("fitting damper tests and baselines")
             result = identify_damper(
                 d,
                 trs,
-                params=names,
+                params=names or None,
                 valve=valve,
                 grouping=group,
                 windows=window or (),
