@@ -376,3 +376,24 @@ def test_measured_files_fit_from_the_cli(tmp_path, capsys):
     assert "raw_10mm_2Hz_0p5A: mu = " in text and "sine_25mm_0p1Hz_0p5A: tau_y = " in text
     summary = __import__("json").loads(out.with_suffix(".json").read_text())
     assert [r["file"] for r in summary["files"]] == [f.stem for f in files]
+
+
+def test_fit_by_current_gives_the_design_its_viscosity_curve(kang, tmp_path):
+    """A fit grouped by current with a 0 A group writes mu(H(I)) as the design's
+    [fluid.plastic_viscosity_curve]; the written design's valve at each current then has the mu
+    fitted there (read back from the file)."""
+    from mrshock.analysis.damper import fitted_viscosity_design
+    from mrshock.design import load_design, save_design
+
+    truth = {0.0: (0.3, 170.0), 1.0: (1.8, 6000.0)}
+    traces = [
+        _damper_trace(kang, i, mu, tau, seed=k) for k, (i, (mu, tau)) in enumerate(truth.items())
+    ]
+    res = identify_damper(kang, traces, ("mu", "tau_y"), bootstrap=0, baselines=False)
+    fitted, why = fitted_viscosity_design(res)
+    assert "plastic viscosity curve" in why
+    back = load_design(save_design(fitted, tmp_path / "fitted.toml"))
+    for g in res.groups:
+        assert back.viscosity_at_current(g.current) == pytest.approx(g.values["mu"], rel=1e-12)
+    one = identify_damper(kang, traces[1:], ("mu", "tau_y"), bootstrap=0, baselines=False)
+    assert fitted_viscosity_design(one)[0] is None

@@ -142,6 +142,23 @@ class Design:
         """tau_y(H(I)) [Pa]: yield stress in the poles at coil current I [A]."""
         return self.fluid.yield_stress(self.field_strength(current, field), "field at the poles")
 
+    def viscosity_at_current(self, current, field: str = "current"):
+        """mu(H(I)) [Pa s]: plastic viscosity in the poles at coil current I [A]
+        (:meth:`MRFluid.viscosity`; the fluid's mu without a ``[fluid.plastic_viscosity_curve]``)."""
+        if self.fluid.viscosity_curve is None:
+            return self.fluid.plastic_viscosity
+        return self.fluid.viscosity(self.field_strength(current, field), "field at the poles")
+
+    def with_viscosity_at(self, current: float) -> Design:
+        """This design with its fluid's plastic viscosity fixed at mu(H(I)) for one coil current
+        I [A] and no viscosity curve: the valve at that current (mu enters C1 of Eq 10 and
+        Yang's c, Eq 14). The design itself without a viscosity curve."""
+        if self.fluid.viscosity_curve is None:
+            return self
+        mu = float(self.viscosity_at_current(float(current)))
+        fluid = dataclasses.replace(self.fluid, plastic_viscosity=mu, viscosity_curve=None)
+        return dataclasses.replace(self, fluid=fluid)
+
     def updated(self, changes: Mapping[str, object]) -> Design:
         """A copy with dotted-path fields replaced, e.g. ``{"fluid.plastic_viscosity": 0.2882}``.
 
@@ -574,10 +591,15 @@ def design_from_dict(data: Mapping, origin: str = "design") -> Design:
     curve = _read_curve(f.section("yield_stress"), "field", "field", "stress", "stress")
     temperature = f.temperature("temperature", REFERENCE_TEMPERATURE)
     dependence = _read_fluid_temperature(f.section("temperature_dependence", required=False))
+    mu_sec = f.section("plastic_viscosity_curve", required=False)
+    mu_curve = (
+        None if mu_sec is None else _read_curve(mu_sec, "field", "field", *("viscosity",) * 2)
+    )
     f.finish()
     fluid = MRFluid(
         name=fluid_name,
         yield_stress_curve=curve,
+        viscosity_curve=mu_curve,
         temperature=temperature,
         temperature_dependence=dependence,
         **values,
@@ -745,6 +767,10 @@ def design_to_dict(design: Design) -> dict:
         {k: format_quantity(getattr(fl, k), u, dim) for k, (dim, u) in _FLUID_KEYS.items()}
     )
     fluid["yield_stress"] = _curve_to_dict(fl.yield_stress_curve, "field", "field", "stress")
+    if fl.viscosity_curve is not None:
+        fluid["plastic_viscosity_curve"] = _curve_to_dict(
+            fl.viscosity_curve, "field", "field", "viscosity"
+        )
     if fl.temperature != REFERENCE_TEMPERATURE:
         fluid["temperature"] = format_temperature(fl.temperature)
     if fl.temperature_dependence is not None:

@@ -211,13 +211,18 @@ class MRFluid:
         23 degC, the paper's §3.1).
     temperature_dependence : FluidTemperature or None
         How they change with temperature; ``None``: known at ``temperature`` only.
+    viscosity_curve : TableCurve or PolynomialCurve, optional
+        Field-dependent plastic viscosity mu(H), Pa s against A/m (``[fluid.plastic_viscosity_curve]``,
+        e.g. fitted to damper tests per current); ``None``: mu does not depend on the field, as
+        in the paper.
 
     Notes
     -----
     :meth:`yield_stress` returns ``tau_0 + curve(|H|) - curve(0)``: the field-induced part of the
     curve is added to this fluid's tau_0, so that tau_0 stays one parameter (identification may
     change it) and the curve need not be rewritten. For Eq 35 with tau_0 = 166.3 Pa this is Eq 35
-    exactly.
+    exactly. :meth:`viscosity` returns ``mu curve(|H|) / curve(0)``: the curve's shape scaled to
+    this fluid's mu (so identification and temperature, which change mu, scale the whole curve).
     """
 
     name: str
@@ -227,12 +232,17 @@ class MRFluid:
     yield_stress_curve: Curve
     temperature: float = REFERENCE_TEMPERATURE
     temperature_dependence: FluidTemperature | None = None
+    viscosity_curve: Curve | None = None
 
     def __post_init__(self):
         for name in ("density", "plastic_viscosity", "initial_yield_stress"):
             check_hard(f"fluid.{name}", getattr(self, name))
         check_curve(self.yield_stress_curve, "fluid.yield_stress", "field", "stress")
         validate_curve(self.yield_stress_curve, "fluid.yield_stress", zero_at_origin=True)
+        if self.viscosity_curve is not None:
+            name = "fluid.plastic_viscosity_curve"
+            check_curve(self.viscosity_curve, name, "field", "viscosity")
+            validate_curve(self.viscosity_curve, name, zero_at_origin=True)
         if not (np.isfinite(self.temperature) and self.temperature > 0):
             raise DesignError("fluid.temperature", self.temperature, "a temperature above 0 K")
         if self.temperature_dependence is not None:
@@ -289,6 +299,17 @@ class MRFluid:
     def kinematic_viscosity(self) -> float:
         """nu = mu / rho [m^2/s]."""
         return self.plastic_viscosity / self.density
+
+    def viscosity(self, field_strength, field: str = "field strength"):
+        """Plastic viscosity mu(H) [Pa s] at mean field |H| [A/m]: ``plastic_viscosity`` without
+        a viscosity curve, else mu curve(|H|) / curve(0) (class Notes); RangeError outside the
+        curve's range (not extrapolated)."""
+        curve = self.viscosity_curve
+        if curve is None:
+            return self.plastic_viscosity
+        h = np.abs(np.asarray(field_strength, dtype=float))
+        base = float(curve.evaluate(curve.x_range[0], field))
+        return self.plastic_viscosity * curve.evaluate(h, field) / base
 
     def yield_stress(self, field_strength, field: str = "field strength") -> np.ndarray:
         """tau_y [Pa] at mean field |H| [A/m]; RangeError outside the curve's range."""

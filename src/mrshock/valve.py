@@ -929,6 +929,8 @@ def _evaluate(design, stroke_velocity, current, losses, output):
     """The valve's ``output`` (PRESSURE, FORCE or SPLIT) over stroke velocity and current."""
     if type(design) is not Design:
         design = as_design(design)
+    if design.fluid.viscosity_curve is not None:
+        return _evaluate_per_current(design, stroke_velocity, current, losses, output)
     valve = _valve(design)
     k = valve.constants.get(losses) or valve.constants[loss_model(losses)]
     if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS:
@@ -984,6 +986,27 @@ def _evaluate(design, stroke_velocity, current, losses, output):
 
 
 _FLOATS = (float, int)
+
+
+def _evaluate_per_current(design, stroke_velocity, current, losses, output):
+    """:func:`_evaluate` for a fluid with a viscosity curve: the valve's constants (C1 of Eq 10,
+    Yang's c of Eq 14 through mu) are built per distinct current, mu = mu(H(I))
+    (:meth:`Design.with_viscosity_at`), and each current's points evaluated with them."""
+    i = finite_array(current, "current")
+    if i.ndim == 0:
+        return _evaluate(design.with_viscosity_at(float(i)), stroke_velocity, i, losses, output)
+    v = np.asarray(finite_array(stroke_velocity, "stroke_velocity"))
+    shape = np.broadcast_shapes(v.shape, i.shape)
+    vb, ib = np.broadcast_to(v, shape), np.broadcast_to(i, shape)
+    levels, index = np.unique(ib, return_inverse=True)
+    index = index.reshape(shape)
+    outs = [np.empty(shape) for _ in range(2 if output == SPLIT else 1)]
+    for k, level in enumerate(levels):
+        at = index == k
+        got = _evaluate(design.with_viscosity_at(float(level)), vb[at], level, losses, output)
+        for o, g in zip(outs, got if output == SPLIT else (got,)):
+            o[at] = g
+    return tuple(map(_out, outs)) if output == SPLIT else _out(outs[0])
 
 
 def _out(a):

@@ -108,14 +108,19 @@ def symmetric_pressure_drop(
     flow_index : float
         Herschel-Bulkley n [-]; 1 is the paper's Bingham fluid.
     plastic_viscosity : float, optional
-        mu [Pa s] (the consistency for n != 1); default the design's.
+        mu [Pa s] (the consistency for n != 1); default the design's at ``current``
+        (:meth:`Design.viscosity_at_current`, its ``[fluid.plastic_viscosity_curve]`` if any).
     """
     from ..inputs import finite_array, loss_model
 
     v = finite_array(stroke_velocity, "stroke_velocity")
     losses = loss_model(losses)
     g, f = design.geometry, design.fluid
-    mu = f.plastic_viscosity if plastic_viscosity is None else float(plastic_viscosity)
+    mu = (
+        design.viscosity_at_current(finite_array(current, "current"))
+        if plastic_viscosity is None
+        else float(plastic_viscosity)
+    )
     tau = (
         design.yield_stress_at_current(finite_array(current, "current"))
         if yield_stress is None
@@ -854,6 +859,36 @@ def identify_damper(
         design=design,
         curves=curves,
         series=[{k: s[k] for k in ("trace", "v", "model", "current")} for s in series],
+    )
+
+
+def fitted_viscosity_design(result: DamperIdentification):
+    """The design of a fit grouped by current with mu fitted, its plastic viscosity curve
+    ``[fluid.plastic_viscosity_curve]`` (a table: mu of each current's group against the field
+    H(I) at that current) in the fluid, and mu the 0 A group's; or (None, why not) when that
+    cannot be: no 0 A group, fewer than two currents, or a viscosity falling with field (the
+    curve must rise, :func:`mrshock.curves.validate_curve`). Returns (design or None, message)."""
+    import dataclasses
+
+    from ..curves import TableCurve
+    from ..errors import DesignError
+
+    fits = sorted(result.groups, key=lambda g: g.current)
+    if result.grouping != "current" or len(fits) < 2 or "mu" not in fits[0].params:
+        return None, "a fit grouped by current (--group current) of mu over two or more currents"
+    if fits[0].current != 0:
+        return None, f"a 0 A group (the lowest current is {fits[0].current:g} A)"
+    d = result.design
+    fields = [float(d.field_strength(g.current)) for g in fits]
+    mus = [float(g.values["mu"]) for g in fits]
+    curve = TableCurve(tuple(fields), tuple(mus), "kA/m", "Pa*s", 1e3, 1.0)
+    try:
+        fluid = dataclasses.replace(d.fluid, plastic_viscosity=mus[0], viscosity_curve=curve)
+    except DesignError as err:
+        return None, f"a viscosity rising with field ({err})"
+    return dataclasses.replace(d, fluid=fluid), (
+        "plastic viscosity curve [fluid.plastic_viscosity_curve]: "
+        + ", ".join(f"{m:.4g} Pa*s at {h / 1e3:.4g} kA/m" for h, m in zip(fields, mus))
     )
 
 

@@ -450,10 +450,25 @@ def fit(
             fitted = save_design(apply_parameters(d, result.groups[0].values), out)
             written.insert(0, stamp_toml(fitted, provenance))
         else:
-            typer.echo(
-                "no design file written: the parameters differ per group (or tau_y, n are not "
-                "design fields); they are in the JSON summary"
-            )
+            from ..analysis.damper import fitted_viscosity_design
+
+            fitted, why = fitted_viscosity_design(result)
+            if fitted is not None:
+                from ..design import save_design
+                from ..provenance import stamp_toml
+
+                written.insert(0, stamp_toml(save_design(fitted, out), provenance))
+                summary["plastic_viscosity_curve"] = why
+                _write_summary(out.with_suffix(".json"), summary, provenance)
+                typer.echo(
+                    f"fitted design written with its {why}; the other parameters per "
+                    "group are in the JSON summary"
+                )
+            else:
+                typer.echo(
+                    "no design file written: the parameters differ per group (a viscosity curve "
+                    f"needs {why}); they are in the JSON summary"
+                )
         typer.echo("written: " + ", ".join(map(str, written)))
         _report_findings(result.findings())
         return
