@@ -95,7 +95,7 @@ def test_compliance_of_a_linear_valve_is_maxwells_exact_solution():
     """With a linear valve F_valve = c s_dot the compliance model is a Maxwell element,
     dF/dt = k (v - F / c); along v = V cos(w t) from F(0) = c V its exact solution is
     F = c V / (1 + (w T)^2) (cos w t + w T sin w t) + c V (w T)^2 / (1 + (w T)^2) exp(-t / T),
-    T = c / k. The kernel (trapezoidal, exact per-step solve, sub-stepped) within 0.3 % of peak."""
+    T = c / k. The kernel (TR-BDF2, exact per-step solve, sub-stepped) within 0.3 % of peak."""
     c, k, big_v, w = 2000.0, 4e5, 0.1, 2 * math.pi * 2.0
     t = np.arange(0, 2.0, 1e-3)
     v = big_v * np.cos(w * t)

@@ -102,6 +102,20 @@ def test_fit_examples_recovers_the_fluid(kang):
 
 
 @pytest.mark.slow
+def test_rig_fit_says_friction_holds_model_error(tmp_path, capsys):
+    """The examples' pressure comes from another model (exact slit flow, 0.5 ms lag) than the
+    simulator's: the rig fit's friction, fitted to the stroke alone and to the pressure drop
+    alone, disagrees, and ``fit`` says that the joint value holds model error (warning)."""
+    out, rig_out = tmp_path / "f.toml", tmp_path / "r.toml"
+    args = ["fit", str(EXAMPLES / "drop_1538J_0A.csv"), "--params", "mu,tau0,k_oc,rig.friction"]
+    code = main([*args, "--out", str(out), "--rig-out", str(rig_out)])
+    captured = capsys.readouterr()
+    assert code == 0
+    assert "fitted to the stroke alone: rig.friction = " in captured.out
+    assert "rig-model-error" in captured.err + captured.out
+
+
+@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
     reason="measured 111.6 N for the true 50 N: the examples' pressure comes from another model "

@@ -146,8 +146,15 @@ def test_rig_identification_reproduces_a_simulated_trace(kang, tmp_path):
     truth = rig.updated(friction=120.0, tire_reference_force=7000.0)
     run = simulate_drop(kang, truth, impact_energy=1538.0, duration=0.6, sample_rate=2500.0)
     trace = measure(run, dataclasses.replace(SensorSet(), sample_rate=2500.0), seed=1)
-    res = identify_rig(kang, rig, trace, params=["friction", "rig.tire_reference_force"])
+    res = identify_rig(
+        kang, rig, trace, params=["friction", "rig.tire_reference_force"], split_channels=True
+    )
     assert res.initial == {"friction": 50.0, "tire_reference_force": 6600.0}
+    # data made by the same simulator: stroke alone and pressure alone agree, no model error
+    assert not [f for f in res.findings if f[1] == "rig-model-error"]
+    for channel in ("stroke", "pressure_drop"):
+        lo, hi = res.by_channel[channel]["ci"]["friction"]
+        assert lo < 120.0 < hi
     assert res.values["friction"] == pytest.approx(120.0, rel=0.01)
     assert res.values["tire_reference_force"] == pytest.approx(7000.0, rel=0.002)
     back = load_rig(res.save(tmp_path / "rig.toml"))

@@ -503,7 +503,7 @@ def _intervals(
     rho = _lag1_autocorrelation(psi, block) if correlated else 0.0
     m_eff = max(n + 1.0, m * (1 - rho) / (1 + rho))
     s2 = float(np.dot(psi, psi)) / (m - n) / max(float(np.mean(dpsi)), 1e-12) ** 2
-    cov = s2 * np.linalg.pinv(jac.T @ jac) * (m / m_eff)
+    cov = s2 * _normal_inverse(jac) * (m / m_eff)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
     tq = float(student_t.ppf(0.5 + confidence / 2, m_eff - n))
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -515,6 +515,26 @@ def _intervals(
         "correlation": corr,
         "effective_samples": float(m_eff),
     }
+
+
+def _normal_inverse(jac: np.ndarray) -> np.ndarray:
+    """(J^T J)^-1 with J's columns scaled to unit norm first (parameters of very different
+    units, e.g. mu ~ 1 Pa s beside a stiffness ~ 1e8 N/m, would otherwise fall below the
+    pseudo-inverse's cutoff and get a zero variance). A parameter the data do not identify (a
+    zero column, or a part of the null space of the scaled J) gets an infinite variance, not 0."""
+    norm = np.linalg.norm(jac, axis=0)
+    live = norm > 0
+    scale = np.where(live, norm, 1.0)
+    js = jac / scale
+    _, sv, vt = np.linalg.svd(js, full_matrices=False)
+    tol = sv.max(initial=0.0) * max(js.shape) * np.finfo(float).eps
+    keep = sv > tol
+    inv = (vt[keep].T / sv[keep] ** 2) @ vt[keep]
+    cov = inv / np.outer(scale, scale)
+    lost = ~live | np.any(np.abs(vt[~keep]) > 1e-8, axis=0)
+    cov[lost, :] = np.inf
+    cov[:, lost] = np.inf
+    return cov
 
 
 def residual_test(r: np.ndarray, block: np.ndarray) -> dict:
@@ -568,7 +588,7 @@ def fit_findings(key, names, iv, lo, hi, rms, scale, unit, test) -> tuple[list, 
     for p in names:
         a, b = iv["ci"][p]
         x = iv["values"][p]
-        if p not in on_bound and x != 0 and np.isfinite(a) and (b - a) / 2 > 10 * abs(x):
+        if p not in on_bound and x != 0 and not (np.isfinite(a) and (b - a) / 2 <= 10 * abs(x)):
             findings.append(
                 (
                     "error",
@@ -694,6 +714,10 @@ class RigIdentification(_Fit):
     success: bool
     correlation: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     effective_samples: float = 0.0
+    #: channel ("stroke", "pressure_drop") -> {"values", "ci"} of the fit to that channel alone
+    #: (``split_channels=True``); empty otherwise.
+    by_channel: dict = field(default_factory=dict)
+    findings: list = field(default_factory=list)
 
     def save(self, path):
         """Write the fitted rig as a rig TOML file (:func:`mrshock.droptest.save_rig`)."""
@@ -715,6 +739,7 @@ def identify_rig(
     losses: str = "total",
     progress=None,
     max_nfev: int | None = None,
+    split_channels: bool = False,
 ) -> RigIdentification:
     """Fit rig parameters so that the drop simulator reproduces measured traces.
 
@@ -735,10 +760,17 @@ def identify_rig(
         "charge_pressure", "gas_volume", "tire_damping" (a "rig." prefix is accepted).
     bounds : dict, optional
         name -> (low, high) SI; default (start / 10, start x 10), from 0 for a zero start.
+    split_channels : bool
+        Fit the stroke alone and the pressure drop alone too (from the joint fit's values). A
+        rig parameter such as friction acts on both through the same dynamics; where the two
+        fits disagree beyond their intervals, the joint value holds the model's error (of the
+        valve or the simulator), not the rig's property: finding "rig-model-error" (a warning).
 
     Returns
     -------
     RigIdentification
+        With ``findings`` as :func:`fit_findings` (bound, interval, residual structure) and
+        "rig-model-error".
     """
     from dataclasses import fields as dc_fields
 
@@ -781,6 +813,8 @@ def identify_rig(
         ps = pressure_scale or 0.01 * float(np.ptp(tr.pressure_drop))
         scales.append((ss, ps))
     count, block = [0], [None]
+    channels = {"stroke": (0,), "pressure_drop": (1,), "both": (0, 1)}
+    use = [channels["both"]]
 
     def residual(x):
         trial = rig.updated(**dict(zip(names, map(float, x))))
@@ -798,10 +832,12 @@ def identify_rig(
                 method="rk4",  # smooth in the parameters, for the finite-difference Jacobian
             )
             t_sim = res.column("time") + tr.time[0]
-            parts.append((np.interp(tr.time, t_sim, res.column("stroke")) - tr.stroke) / ss)
-            parts.append(
-                (np.interp(tr.time, t_sim, res.column("pressure_drop")) - tr.pressure_drop) / ps
-            )
+            if 0 in use[0]:
+                parts.append((np.interp(tr.time, t_sim, res.column("stroke")) - tr.stroke) / ss)
+            if 1 in use[0]:
+                parts.append(
+                    (np.interp(tr.time, t_sim, res.column("pressure_drop")) - tr.pressure_drop) / ps
+                )
         r = np.concatenate(parts)
         block[0] = np.concatenate([np.full(q.size, k) for k, q in enumerate(parts)])
         count[0] += 1
@@ -818,6 +854,39 @@ def identify_rig(
         method="trf",
     )
     fitted = _intervals(names, sol, block[0], confidence)
+    test = residual_test(sol.fun, block[0])
+    rms = float(np.sqrt(np.mean(sol.fun**2)))
+    _, findings = fit_findings("rig", names, fitted, lo, hi, rms, 100.0, "% of range", test)
+    by_channel = {}
+    if split_channels:
+        joint = sol
+        for channel in ("stroke", "pressure_drop"):
+            use[0] = channels[channel]
+            part = least_squares(
+                residual,
+                joint.x,
+                bounds=(lo, hi),
+                x_scale=np.where(x0 != 0, np.abs(x0), 1.0),
+                max_nfev=max_nfev,
+                method="trf",
+            )
+            iv = _intervals(names, part, block[0], confidence)
+            by_channel[channel] = {"values": iv["values"], "ci": iv["ci"]}
+        a, b = by_channel["stroke"], by_channel["pressure_drop"]
+        for p in names:
+            (a_lo, a_hi), (b_lo, b_hi) = a["ci"][p], b["ci"][p]
+            if a_hi < b_lo or b_hi < a_lo:
+                findings.append(
+                    (
+                        "warning",
+                        "rig-model-error",
+                        f"rig: {p} fitted to the stroke alone is {a['values'][p]:.4g} "
+                        f"({a_lo:.4g} to {a_hi:.4g}), to the pressure drop alone "
+                        f"{b['values'][p]:.4g} ({b_lo:.4g} to {b_hi:.4g}): the channels disagree, "
+                        f"so the joint {fitted['values'][p]:.4g} holds model error (valve or "
+                        "simulator), not the rig's own value",
+                    )
+                )
     return RigIdentification(
         params=names,
         initial=start,
@@ -826,6 +895,8 @@ def identify_rig(
         residuals=sol.fun,
         nfev=count[0],
         success=bool(sol.success),
+        by_channel=by_channel,
+        findings=findings,
         **fitted,
     )
 

@@ -212,45 +212,58 @@ def valve_force_table(force_of_velocity, peak_velocity: float):
     return np.concatenate([[lo], f, [hi]]), np.concatenate([[-far], v, [far]])
 
 
+@jitable
+def _solve_implicit(forces, speeds, a, b):
+    """(F, v_valve(F)) with F + a v_valve(F) = b, a >= 0: monotone and piecewise linear in F over
+    the table (forces [N], speeds [m/s], both increasing), solved exactly: a bisection over the
+    nodes finds the segment, a linear solve the point (linear extrapolation past the ends)."""
+    lo, hi = 0, forces.size - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if forces[mid] + a * speeds[mid] <= b:
+            lo = mid
+        else:
+            hi = mid
+    p0 = forces[lo] + a * speeds[lo]
+    s = (b - p0) / (forces[hi] + a * speeds[hi] - p0)
+    return forces[lo] + s * (forces[hi] - forces[lo]), speeds[lo] + s * (speeds[hi] - speeds[lo])
+
+
+#: TR-BDF2's stage fraction gamma = 2 - sqrt(2) (Bank et al. 1985; Hosea and Shampine 1996).
+_TRBDF2_GAMMA = 2.0 - math.sqrt(2.0)
+
+
 def _compliance_kernel(v, dt, forces, speeds, stiffness, substeps, f0, out):
     """dF/dt = k_h (v - v_valve(F)) along samples v [m/s] at interval dt [s] (module docstring).
 
     v_valve is the piecewise-linear inverse of the table (forces [N], speeds [m/s], both
-    increasing); v is linear between samples. Trapezoidal rule with ``substeps`` steps per
-    sample; each step's implicit equation F + a v_valve(F) = b (a = h k_h / 2) is monotone in F
-    and piecewise linear, so it is solved exactly: a bisection over the table's nodes finds the
-    segment, a linear solve the point. out[i] = F [N] at sample i; F(0) = f0.
+    increasing); v is linear between samples. TR-BDF2 (second order and L-stable, so a stiff
+    fluid column neither rings nor needs a step that follows k_h: the step count, ``substeps``
+    per sample, stays fixed while a fit moves k_h, and the model is smooth in it): a
+    trapezoidal stage to t + gamma h, then BDF2 to t + h, each an implicit equation
+    F + a v_valve(F) = b solved exactly (:func:`_solve_implicit`). out[i] = F [N] at sample i.
     """
-    m = forces.size
-    f = f0
-    lo, hi = 0, m - 1
-    while hi - lo > 1:  # v_valve(f0)
-        mid = (lo + hi) // 2
-        if forces[mid] <= f:
-            lo = mid
-        else:
-            hi = mid
-    s = (f - forces[lo]) / (forces[hi] - forces[lo])
-    g = speeds[lo] + s * (speeds[hi] - speeds[lo])
-    out[0] = f
+    gam = _TRBDF2_GAMMA
     h = dt / substeps
-    a = 0.5 * h * stiffness
+    a1 = 0.5 * gam * h * stiffness
+    a2 = (1.0 - gam) / (2.0 - gam) * h * stiffness
+    c_mid = 1.0 / (gam * (2.0 - gam))
+    c_old = (1.0 - gam) ** 2 / (gam * (2.0 - gam))
+    f = f0
+    g = _solve_implicit(forces, speeds, 0.0, f0)[1]
+    out[0] = f
     for i in range(v.size - 1):
         dv = (v[i + 1] - v[i]) / substeps
         for j in range(substeps):
-            b = f + a * (2.0 * v[i] + (2 * j + 1) * dv - g)
-            lo, hi = 0, m - 1
-            while hi - lo > 1:
-                mid = (lo + hi) // 2
-                if forces[mid] + a * speeds[mid] <= b:
-                    lo = mid
-                else:
-                    hi = mid
-            p0 = forces[lo] + a * speeds[lo]
-            s = (b - p0) / (forces[hi] + a * speeds[hi] - p0)
-            f = forces[lo] + s * (forces[hi] - forces[lo])
-            g = speeds[lo] + s * (speeds[hi] - speeds[lo])
+            v0 = v[i] + j * dv
+            vm, v1 = v0 + gam * dv, v0 + dv
+            fm = _solve_implicit(forces, speeds, a1, f + a1 * (v0 - g + vm))[0]
+            f, g = _solve_implicit(forces, speeds, a2, c_mid * fm - c_old * f + a2 * v1)
         out[i + 1] = f
+
+
+#: Sub-step of the compliance integration [s] (at most; a whole number per sample).
+COMPLIANCE_STEP = 2.5e-4
 
 
 def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
@@ -281,9 +294,7 @@ def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
     v = np.ascontiguousarray(stroke_velocity, dtype=float)
     dt = uniform_step(time)
     forces, speeds = valve_force_table(force_of_velocity, float(np.max(np.abs(v))))
-    # sub-steps: at most half the shortest relaxation time (dF/dv) / k_h of the table's segments
-    slope = np.min(np.diff(forces) / np.diff(speeds))
-    substeps = int(min(200, max(1, math.ceil(2.0 * dt * stiffness / slope))))
+    substeps = max(1, math.ceil(dt / COMPLIANCE_STEP - 1e-9))
     f0 = float(np.interp(v[0], speeds, forces))
     out = np.empty(v.size)
     compile_kernel(_compliance_kernel)(

@@ -518,7 +518,13 @@ def fit(
         rig_result = None
         if rig_names:
             rig_result = identify_rig(
-                d, rig, trs, params=rig_names, losses=losses, progress=rig_progress
+                d,
+                rig,
+                trs,
+                params=rig_names,
+                losses=losses,
+                progress=rig_progress,
+                split_channels=True,
             )
     findings = []
     if result is not None:
@@ -553,7 +559,13 @@ def fit(
                 f"rig.{p} = {rig_result.values[p]:.5g} (SI; 95 % CI {lo:.5g} to "
                 f"{hi:.5g}; start {rig_result.initial[p]:.5g})"
             )
+        for channel, fit_ in rig_result.by_channel.items():
+            typer.echo(
+                f"fitted to the {channel.replace('_', ' ')} alone: "
+                + ", ".join(f"rig.{p} = {x:.5g}" for p, x in fit_["values"].items())
+            )
         typer.echo(f"{rig_result.nfev} simulations; fitted rig written: {rig_out}")
+        findings += rig_result.findings
     _report_findings(findings)
 
 
