@@ -540,9 +540,14 @@ class DamperIdentification:
             for k in rows[0]
             if k.startswith("rms [% of peak]")
         }
+        fitted = list(self.groups[0].params) if self.groups else []
         return {
             "kind": "damper",
             "valve": self.valve,
+            "model": f"{self.valve} valve"
+            + (", chamber compliance k_h" if "k_h" in fitted else ", rigid")
+            + (", Herschel-Bulkley n" if "n" in fitted else ""),
+            "fitted": fitted,
             "losses": self.losses,
             "grouping": self.grouping,
             "confidence": self.confidence,
