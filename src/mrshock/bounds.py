@@ -81,6 +81,11 @@ def _length(field: str, plausible: tuple[float, float], usual: str) -> Bound:
     return Bound(field, "length", "mm", MM, LENGTH_HARD, plausible, _LENGTH_REASON, usual)
 
 
+def _curve_field(field: str) -> Bound:
+    """The field axis [A/m] of a fluid property curve (yield stress, plastic viscosity)."""
+    return Bound(field, "field", "kA/m", 1e3, _FIELD_HARD, (-1e6, 1e6), _FIELD_REASON, _FIELD_USUAL)
+
+
 def _loss(field: str) -> Bound:
     return Bound(
         field,
@@ -157,16 +162,7 @@ BOUNDS: tuple[Bound, ...] = (
         "a yield stress is not negative, and 10 MPa is a hundred times the strongest MR fluid",
         "without field MR fluids yield at 10-1000 Pa",
     ),
-    Bound(
-        "fluid.plastic_viscosity_curve.field",
-        "field",
-        "kA/m",
-        1e3,
-        _FIELD_HARD,
-        (-1e6, 1e6),
-        _FIELD_REASON,
-        _FIELD_USUAL,
-    ),
+    _curve_field("fluid.plastic_viscosity_curve.field"),
     Bound(
         "fluid.plastic_viscosity_curve.viscosity",
         "viscosity",
@@ -177,16 +173,7 @@ BOUNDS: tuple[Bound, ...] = (
         "below liquid helium (3e-6 Pa s) or above pitch (1e8 Pa s) it is no liquid",
         "MR fluids' apparent viscosity rises to some 10 Pa s in field",
     ),
-    Bound(
-        "fluid.yield_stress.field",
-        "field",
-        "kA/m",
-        1e3,
-        _FIELD_HARD,
-        (-1e6, 1e6),
-        _FIELD_REASON,
-        _FIELD_USUAL,
-    ),
+    _curve_field("fluid.yield_stress.field"),
     Bound(
         "fluid.yield_stress.stress",
         "stress",
