@@ -184,18 +184,19 @@ def model_force(
 # ---------------------------------------------------------------------------------------------
 # Chamber compliance
 
-#: Rigid valve force table for the compliance model: speeds from 1e-5 to 10 times the test's peak
+#: Rigid valve force table for the compliance model: speeds from 1e-5 to 3 times the test's peak
 #: (geometric), both signs, and an (s_dot = 1e-7 peak) point just past the yield force.
 _TABLE_POINTS = 240
 
 
 def valve_force_table(force_of_velocity, peak_velocity: float):
     """The rigid valve's force F_valve(s_dot) [N] tabulated for inversion: (forces, velocities),
-    both increasing, odd grid in s_dot [m/s] up to 10 times ``peak_velocity`` and extended
+    both increasing, odd grid in s_dot [m/s] up to 3 times ``peak_velocity`` (the valve's range
+    checks and warnings see no speed the test does not come near) and extended
     linearly (last slope) to 1000 times it. InputError if the valve's force is not increasing in
     s_dot (the compliance model needs its inverse)."""
     peak = max(float(peak_velocity), 1e-6)
-    pos = np.concatenate([[1e-7 * peak], np.geomspace(1e-5 * peak, 10 * peak, _TABLE_POINTS)])
+    pos = np.concatenate([[1e-7 * peak], np.geomspace(1e-5 * peak, 3 * peak, _TABLE_POINTS)])
     v = np.concatenate([-pos[::-1], [0.0], pos])
     f = np.asarray(force_of_velocity(v), dtype=float)
     f = f - f[pos.size]  # the valve carries no force at rest (the gas force is added apart)
