@@ -118,9 +118,10 @@ def test_rig_fit_says_friction_holds_model_error(tmp_path, capsys):
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 111.6 N for the true 50 N: the examples' pressure comes from another model "
+    reason="measured 127.6 N for the true 50 N: the examples' pressure comes from another model "
     "(exact slit flow, 0.5 ms lag), and the rig fit puts that model error into the friction, "
-    "a force 0.5 % of the strut's",
+    "a force 0.5 % of the strut's (the stroke alone gives 122.8 N, the pressure drop alone 170.1 N: "
+    "test_rig_fit_says_friction_holds_model_error)",
 )
 def test_fit_cli_design_then_rig(tmp_path, capsys):
     """``fit`` with design and rig fields: the examples were simulated with the built-in rig's
