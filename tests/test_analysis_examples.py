@@ -102,11 +102,26 @@ def test_fit_examples_recovers_the_fluid(kang):
 
 
 @pytest.mark.slow
+def test_rig_fit_says_friction_holds_model_error(tmp_path, capsys):
+    """The examples' pressure comes from another model (exact slit flow, 0.5 ms lag) than the
+    simulator's: the rig fit's friction, fitted to the stroke alone and to the pressure drop
+    alone, disagrees, and ``fit`` says that the joint value holds model error (warning)."""
+    out, rig_out = tmp_path / "f.toml", tmp_path / "r.toml"
+    args = ["fit", str(EXAMPLES / "drop_1538J_0A.csv"), "--params", "mu,tau0,k_oc,rig.friction"]
+    code = main([*args, "--out", str(out), "--rig-out", str(rig_out)])
+    captured = capsys.readouterr()
+    assert code == 0
+    assert "fitted to the stroke alone: rig.friction = " in captured.out
+    assert "rig-model-error" in captured.err + captured.out
+
+
+@pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 111.6 N for the true 50 N: the examples' pressure comes from another model "
+    reason="measured 127.6 N for the true 50 N: the examples' pressure comes from another model "
     "(exact slit flow, 0.5 ms lag), and the rig fit puts that model error into the friction, "
-    "a force 0.5 % of the strut's",
+    "a force 0.5 % of the strut's (the stroke alone gives 122.8 N, the pressure drop alone 170.1 N: "
+    "test_rig_fit_says_friction_holds_model_error)",
 )
 def test_fit_cli_design_then_rig(tmp_path, capsys):
     """``fit`` with design and rig fields: the examples were simulated with the built-in rig's

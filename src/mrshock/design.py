@@ -148,6 +148,13 @@ class Design:
         """tau_y(H(I)) [Pa]: yield stress in the poles at coil current I [A]."""
         return self.fluid.yield_stress(self.field_strength(current, field), "field at the poles")
 
+    def viscosity_at_current(self, current, field: str = "current"):
+        """mu(H(I)) [Pa s]: plastic viscosity in the poles at coil current I [A]
+        (:meth:`MRFluid.viscosity`; the fluid's mu without a ``[fluid.plastic_viscosity_curve]``)."""
+        if self.fluid.viscosity_curve is None:
+            return self.fluid.plastic_viscosity
+        return self.fluid.viscosity(self.field_strength(current, field), "field at the poles")
+
     def updated(self, changes: Mapping[str, object] | None = None, /, **kw) -> Design:
         """A copy with dotted-path fields replaced, e.g. ``{"fluid.plastic_viscosity": 0.2882}``
         (:func:`mrshock.schema.updated`).

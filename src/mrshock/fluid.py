@@ -234,13 +234,18 @@ class MRFluid:
         23 degC, the paper's §3.1).
     temperature_dependence : FluidTemperature or None
         How they change with temperature; ``None``: known at ``temperature`` only.
+    viscosity_curve : TableCurve or PolynomialCurve, optional
+        Field-dependent plastic viscosity mu(H), Pa s against A/m (``[fluid.plastic_viscosity_curve]``,
+        e.g. fitted to damper tests per current); ``None``: mu does not depend on the field, as
+        in the paper.
 
     Notes
     -----
     :meth:`yield_stress` returns ``tau_0 + curve(|H|) - curve(0)``: the field-induced part of the
     curve is added to this fluid's tau_0, so that tau_0 stays one parameter (identification may
     change it) and the curve need not be rewritten. For Eq 35 with tau_0 = 166.3 Pa this is Eq 35
-    exactly.
+    exactly. :meth:`viscosity` returns ``mu curve(|H|) / curve(0)``: the curve's shape scaled to
+    this fluid's mu (so identification and temperature, which change mu, scale the whole curve).
     """
 
     TOML_SECTION: ClassVar[str] = "fluid"
@@ -270,11 +275,25 @@ class MRFluid:
         write=write_fluid_temperature,
         doc="[fluid.temperature_dependence]: Andrade's law",
     )
+    viscosity_curve: Curve | None = spec(
+        None,
+        kind="custom",
+        key="plastic_viscosity_curve",
+        read=lambda table, path: read_curve(
+            table, path, "field", "field", "viscosity", "viscosity"
+        ),
+        write=lambda curve: write_curve(curve, "field", "field", "viscosity"),
+        doc="[fluid.plastic_viscosity_curve]: mu(H), scaled to mu (:meth:`viscosity`)",
+    )
 
     def __post_init__(self):
         schema.validate(self)
         check_curve(self.yield_stress_curve, "fluid.yield_stress", "field", "stress")
         validate_curve(self.yield_stress_curve, "fluid.yield_stress", zero_at_origin=True)
+        if self.viscosity_curve is not None:
+            name = "fluid.plastic_viscosity_curve"
+            check_curve(self.viscosity_curve, name, "field", "viscosity")
+            validate_curve(self.viscosity_curve, name, zero_at_origin=True)
         if self.temperature_dependence is not None:
             self._check_temperature(self.temperature, "fluid.temperature")
 
@@ -329,6 +348,17 @@ class MRFluid:
     def kinematic_viscosity(self) -> float:
         """nu = mu / rho [m^2/s]."""
         return self.plastic_viscosity / self.density
+
+    def viscosity(self, field_strength, field: str = "field strength"):
+        """Plastic viscosity mu(H) [Pa s] at mean field |H| [A/m]: ``plastic_viscosity`` without
+        a viscosity curve, else mu curve(|H|) / curve(0) (class Notes); RangeError outside the
+        curve's range (not extrapolated)."""
+        curve = self.viscosity_curve
+        if curve is None:
+            return self.plastic_viscosity
+        h = np.abs(np.asarray(field_strength, dtype=float))
+        base = float(curve.evaluate(curve.x_range[0], field))
+        return self.plastic_viscosity * curve.evaluate(h, field) / base
 
     def yield_stress(self, field_strength, field: str = "field strength") -> np.ndarray:
         """tau_y [Pa] at mean field |H| [A/m]; RangeError outside the curve's range."""

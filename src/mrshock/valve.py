@@ -889,6 +889,9 @@ class _Valve:
         #: constant mu. When set, the constants (C1, C4 and Eq 14's mu) follow each current: one
         #: row of constants per row of currents in the kernel.
         self.viscosity_at_current = None
+        if design.fluid.viscosity_curve is not None:  # [fluid.plastic_viscosity_curve]
+            ref = self.ref
+            self.viscosity_at_current = lambda i: ref().viscosity_at_current(i)
         curve = design.fluid.yield_stress_curve
         self.tau_base = curve.evaluate_float(float(curve.x_range[0]), "field at the poles")
         g, f = design.geometry, design.fluid
@@ -1251,6 +1254,11 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
         )
     i = finite_array(current, "current")
     k = valve_constants(design, loss_model(losses))
+    if design.fluid.viscosity_curve is not None:  # mu(H(I)): C1 and Yang's c per current
+        mu = design.viscosity_at_current(i)
+        k = ValveConstants(
+            *np.moveaxis(valve_constants_rows(design, loss_model(losses), mu), -1, 0)
+        )
     tau = design.yield_stress_at_current(i)
     q = flow_rate_eq5(k.D1, v)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -292,10 +292,11 @@ def fit(
             help="Parameters, comma separated: mu [Pa s], tau0 [Pa], k_oc, k_or, k_br [-], "
             "field_scale [-] (or design paths such as fluid.plastic_viscosity); damper tests "
             "with --valve symmetric also tau_y [Pa] (yield stress in the poles at the group's "
-            "current) and n [-] (Herschel-Bulkley flow index); rig fields of the drop simulator "
+            "current) and n [-] (Herschel-Bulkley flow index), with either valve k_h [N/m] "
+            "(chamber compliance, K_eff A^2 / V); rig fields of the drop simulator "
             "as rig.<field> [SI], e.g. rig.friction [N], rig.charge_pressure [Pa]. Default: "
             "drop tests mu,tau0 and k_oc where the minor loss is >= 10 % of the pressure drop at "
-            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y)."
+            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y,k_h)."
         ),
     ] = None,
     out: Annotated[
@@ -386,15 +387,13 @@ def fit(
 
         if loss != "linear":
             raise InputError("--loss", loss, "linear for damper tests (robust losses: drop tests)")
-        if not names:
-            names = ["mu", "tau_y"] if valve == "symmetric" else ["mu", "tau0"]
         out = _fit_outputs(out, force, inputs, (".json", ".md", ".damper.png"))
         with _progress() as bar:
             bar.add_task("fitting damper tests and baselines")
             result = identify_damper(
                 d,
                 trs,
-                params=names,
+                params=names or None,
                 valve=valve,
                 grouping=group,
                 windows=window or (),
@@ -451,10 +450,25 @@ def fit(
             fitted = save_design(apply_parameters(d, result.groups[0].values), out, based_on=design)
             written.insert(0, stamp_toml(fitted, provenance))
         else:
-            typer.echo(
-                "no design file written: the parameters differ per group (or tau_y, n are not "
-                "design fields); they are in the JSON summary"
-            )
+            from ..analysis.damper import fitted_viscosity_design
+
+            fitted, why = fitted_viscosity_design(result)
+            if fitted is not None:
+                from ..design import save_design
+                from ..provenance import stamp_toml
+
+                written.insert(0, stamp_toml(save_design(fitted, out), provenance))
+                summary["plastic_viscosity_curve"] = why
+                _write_summary(out.with_suffix(".json"), summary, provenance)
+                typer.echo(
+                    f"fitted design written with its {why}; the other parameters per "
+                    "group are in the JSON summary"
+                )
+            else:
+                typer.echo(
+                    "no design file written: the parameters differ per group (a viscosity curve "
+                    f"needs {why}); they are in the JSON summary"
+                )
         typer.echo("written: " + ", ".join(map(str, written)))
         _report_findings(result.findings())
         return
@@ -504,7 +518,13 @@ def fit(
         rig_result = None
         if rig_names:
             rig_result = identify_rig(
-                d, rig, trs, params=rig_names, losses=losses, progress=rig_progress
+                d,
+                rig,
+                trs,
+                params=rig_names,
+                losses=losses,
+                progress=rig_progress,
+                split_channels=True,
             )
     findings = []
     if result is not None:
@@ -540,7 +560,13 @@ def fit(
                 f"rig.{p} = {rig_result.values[p]:.5g} (SI; 95 % CI {lo:.5g} to "
                 f"{hi:.5g}; start {rig_result.initial[p]:.5g})"
             )
+        for channel, fit_ in rig_result.by_channel.items():
+            typer.echo(
+                f"fitted to the {channel.replace('_', ' ')} alone: "
+                + ", ".join(f"rig.{p} = {x:.5g}" for p, x in fit_["values"].items())
+            )
         typer.echo(f"{rig_result.nfev} simulations; fitted rig written: {rig_out}")
+        findings += rig_result.findings
     _report_findings(findings)
 
 
