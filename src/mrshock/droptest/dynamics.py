@@ -80,8 +80,21 @@ CTRL_CONSTANT, CTRL_SCHEDULE, CTRL_SKYHOOK, CTRL_PLATEAU = range(4)
 # State layout: positions, velocities, current, dissipated energies.
 N_STATE = 9
 
-# Values :func:`state_rates` returns: the state's rates, then the observed forces and pressures.
-N_RATES = 17
+#: What :func:`state_rates` observes at a state beside its rates (the state's rates go to a
+#: float vector laid out as the state): one record (numpy structured scalar, a numba Record in
+#: the kernel) with these fields: name, unit.
+OBSERVED_FIELDS = (
+    ("stroke_velocity", "m/s"),
+    ("gas_pressure", "Pa"),
+    ("strut_force", "N"),
+    ("tire_force", "N"),
+    ("damping_force", "N"),
+    ("pressure_drop", "Pa"),
+    ("gas_force", "N"),
+    ("friction_force", "N"),
+    ("stop_force", "N"),
+)
+OBSERVED_DTYPE = np.dtype([(name, np.float64) for name, _ in OBSERVED_FIELDS])
 
 #: The trace: one record per row (numpy structured array) with these fields: name, unit.
 #: Written by :func:`record_row`; the DataFrame headers are ``"name [unit]"``.
@@ -315,13 +328,16 @@ def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
 
 
 @jitable
-def state_rates(xs, vs, xu, vu, cur, current_command, prm, k, tau_table):
-    """Time derivatives of the state (x_s, v_s, x_u, v_u, I, E_d, E_f, E_t, E_stop), then for the
-    observers at the state: gauge gas pressure, strut, tire and damping force, P1 - P2, gas,
-    friction and stop force."""
+def state_rates(y, current_command, prm, k, tau_table, rates, obs):
+    """Time derivatives of the state y = (x_s, v_s, x_u, v_u, I, E_d, E_f, E_t, E_stop) into the
+    vector ``rates`` (same layout), and what the observers need at the state into the record
+    ``obs`` (:data:`OBSERVED_DTYPE`: stroke velocity, gauge gas pressure, strut, tire and damping
+    force, P1 - P2, gas, friction and stop force). Returns the gauge gas pressure [Pa] (below
+    -p_atm: the gas volume collapsed)."""
+    xs, vs, xu, vu, cur = y[0], y[1], y[2], y[3], y[4]
     s = xs - xu
     sd = vs - vu
-    f_d, _dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces(s, sd, cur, prm, k, tau_table)
+    f_d, dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces(s, sd, cur, prm, k, tau_table)
     f_t, f_t_el = tire_force_power_law(
         xu, vu, prm["tire_stiffness"], prm["tire_exponent"], prm["tire_damping"]
     )
@@ -331,25 +347,25 @@ def state_rates(xs, vs, xu, vu, cur, current_command, prm, k, tau_table):
     di = 0.0
     if prm["coil_time_constant"] > 0.0:
         di = (current_command - cur) / prm["coil_time_constant"]
-    return (
-        vs,
-        a_s,
-        vu,
-        a_u,
-        di,
-        f_d * sd,
-        f_f * sd,
-        (f_t - f_t_el) * vu,
-        (f_stop - f_stop_el) * sd,
-        p_gauge,
-        f_strut,
-        f_t,
-        f_d,
-        _dp,
-        f_gas,
-        f_f,
-        f_stop,
-    )
+    rates[0] = vs
+    rates[1] = a_s
+    rates[2] = vu
+    rates[3] = a_u
+    rates[4] = di
+    rates[5] = f_d * sd
+    rates[6] = f_f * sd
+    rates[7] = (f_t - f_t_el) * vu
+    rates[8] = (f_stop - f_stop_el) * sd
+    obs["stroke_velocity"] = sd
+    obs["gas_pressure"] = p_gauge
+    obs["strut_force"] = f_strut
+    obs["tire_force"] = f_t
+    obs["damping_force"] = f_d
+    obs["pressure_drop"] = dp
+    obs["gas_force"] = f_gas
+    obs["friction_force"] = f_f
+    obs["stop_force"] = f_stop
+    return p_gauge
 
 
 @jitable
@@ -438,12 +454,12 @@ def current_command(kind, cparams, t_table, i_table, t, xs, vs, xu, vu, prm, k, 
 
 
 @jitable
-def record_row(out, row, t, y, cmd, prm, r, energies, residual):
+def record_row(out, row, t, y, cmd, prm, rates, obs, energies, residual):
     """Write row ``row`` of the trace ``out`` (:data:`TRACE_DTYPE`) from the state ``y``, its
-    :func:`state_rates` ``r`` and :func:`mechanical_energy` ``energies``."""
+    :func:`state_rates` ``rates`` and ``obs`` and :func:`mechanical_energy` ``energies``."""
     xs, vs, xu, vu = y[0], y[1], y[2], y[3]
     kin, pot, gas, tire, stop = energies
-    p_gauge, dp = r[9], r[13]
+    p_gauge, dp = obs["gas_pressure"], obs["pressure_drop"]
     rec = out[row]
     rec["time"] = t
     rec["sprung_displacement"] = xs
@@ -452,15 +468,15 @@ def record_row(out, row, t, y, cmd, prm, r, energies, residual):
     rec["sprung_velocity"] = vs
     rec["unsprung_velocity"] = vu
     rec["stroke_velocity"] = vs - vu
-    rec["sprung_acceleration"] = r[1]
-    rec["unsprung_acceleration"] = r[3]
+    rec["sprung_acceleration"] = rates[1]
+    rec["unsprung_acceleration"] = rates[3]
     rec["tire_deflection"] = xu if xu > 0.0 else 0.0
-    rec["strut_force"] = r[10]
-    rec["damping_force"] = r[12]
-    rec["gas_force"] = r[14]
-    rec["friction_force"] = r[15]
-    rec["stop_force"] = r[16]
-    rec["tire_force"] = r[11]
+    rec["strut_force"] = obs["strut_force"]
+    rec["damping_force"] = obs["damping_force"]
+    rec["gas_force"] = obs["gas_force"]
+    rec["friction_force"] = obs["friction_force"]
+    rec["stop_force"] = obs["stop_force"]
+    rec["tire_force"] = obs["tire_force"]
     rec["pressure_drop"] = dp
     rec["p2"] = p_gauge
     rec["p1"] = p_gauge + dp
@@ -480,34 +496,19 @@ def record_row(out, row, t, y, cmd, prm, r, energies, residual):
 
 
 @jitable
-def stage_rates(y, a, rates, cmd, prm, k, tau_table):
-    """:func:`state_rates` at the Runge-Kutta stage state y + a * rates (first five states)."""
-    return state_rates(
-        y[0] + a * rates[0],
-        y[1] + a * rates[1],
-        y[2] + a * rates[2],
-        y[3] + a * rates[3],
-        y[4] + a * rates[4],
-        cmd,
-        prm,
-        k,
-        tau_table,
-    )
-
-
-@jitable
-def rk4_step(y, dt, cmd, prm, k, tau_table, k1, out):
+def rk4_step(y, dt, cmd, prm, k, tau_table, k1, out, ks, ys, obs):
     """One classical RK4 step of the state ``y`` with the current command held, ``k1`` the rates
-    at ``y``; result in ``out``. Returns True if the gas volume collapses at a stage."""
-    h = 0.5 * dt
-    k2 = stage_rates(y, h, k1, cmd, prm, k, tau_table)
-    k3 = stage_rates(y, h, k2, cmd, prm, k, tau_table)
-    k4 = stage_rates(y, dt, k3, cmd, prm, k, tau_table)
+    at ``y``; result in ``out`` (``ks``: 3 x N_STATE, ``ys``, ``obs``: scratch). Returns True if
+    the gas volume collapses at a stage."""
     limit = -prm["atmospheric_pressure"]
-    if k2[9] < limit or k3[9] < limit or k4[9] < limit:
-        return True
+    for i in range(3):
+        a = dt if i == 2 else 0.5 * dt
+        for j in range(N_STATE):
+            ys[j] = y[j] + a * (k1[j] if i == 0 else ks[i - 1, j])
+        if state_rates(ys, cmd, prm, k, tau_table, ks[i], obs) < limit:
+            return True
     for j in range(N_STATE):
-        out[j] = y[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        out[j] = y[j] + dt / 6.0 * (k1[j] + 2.0 * ks[0, j] + 2.0 * ks[1, j] + ks[2, j])
     return False
 
 
@@ -536,15 +537,16 @@ def observe_start(y, prm, summary):
 
 
 @jitable
-def observe(y, r, prm, summary):
+def observe(y, obs, prm, summary):
     """Update the running peaks and the first-compression works of the summary at state ``y``
-    with its :func:`state_rates` ``r``. Returns a status code (non-finite or collapsed gas)."""
-    if r[9] < -prm["atmospheric_pressure"]:
+    with its :func:`state_rates` observations ``obs``. Returns a status code (non-finite or
+    collapsed gas)."""
+    if obs["gas_pressure"] < -prm["atmospheric_pressure"]:
         return STATUS_GAS_COLLAPSE
     xs, vs, xu = y[0], y[1], y[2]
     s = xs - xu
     sd = vs - y[3]
-    f_strut, f_t = r[10], r[11]
+    f_strut, f_t = obs["strut_force"], obs["tire_force"]
     if not (math.isfinite(f_strut) and math.isfinite(vs) and math.isfinite(sd)):
         return STATUS_NONFINITE
     summary["peak_stroke"] = max(summary["peak_stroke"], s)
@@ -552,8 +554,8 @@ def observe(y, r, prm, summary):
     summary["least_stroke_velocity"] = min(summary["least_stroke_velocity"], sd)
     summary["peak_strut_force"] = max(summary["peak_strut_force"], f_strut)
     summary["peak_tire_force"] = max(summary["peak_tire_force"], f_t)
-    summary["peak_damping_force"] = max(summary["peak_damping_force"], r[12])
-    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], r[13])
+    summary["peak_damping_force"] = max(summary["peak_damping_force"], obs["damping_force"])
+    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], obs["pressure_drop"])
     summary["peak_tire_deflection"] = max(summary["peak_tire_deflection"], xu)
     summary["peak_sprung_displacement"] = max(summary["peak_sprung_displacement"], xs)
     summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], f_strut)
@@ -651,6 +653,11 @@ def integrate_drop(
     y = np.empty(N_STATE)
     y_new = np.empty(N_STATE)
     y_sub = np.empty(N_STATE)
+    k1 = np.empty(N_STATE)
+    ks = np.empty((3, N_STATE))
+    ys = np.empty(N_STATE)
+    obs_all = np.zeros(2, OBSERVED_DTYPE)
+    obs, obs_stage = obs_all[0], obs_all[1]
     for j in range(N_STATE):
         y[j] = y0[j]
     e0 = observe_start(y, prm, summary)
@@ -669,9 +676,9 @@ def integrate_drop(
             )
         if prm["coil_time_constant"] <= 0.0:
             y[4] = cmd
-        k1 = state_rates(y[0], y[1], y[2], y[3], y[4], cmd, prm, k, tau_table)
+        state_rates(y, cmd, prm, k, tau_table, k1, obs)
         # Observe the state at t (peaks, energy balance, trace row).
-        status = observe(y, k1, prm, summary)
+        status = observe(y, obs, prm, summary)
         if status != STATUS_OK:
             break
         recording = n_rows > 0 and step % record_every == 0 and row < n_rows
@@ -682,11 +689,11 @@ def integrate_drop(
                 break
             max_res = max(max_res, abs(residual))
             if recording:
-                record_row(trace, row, t, y, cmd, prm, k1, en, residual)
+                record_row(trace, row, t, y, cmd, prm, k1, obs, en, residual)
                 row += 1
         if step == n_steps:
             break
-        if rk4_step(y, dt, cmd, prm, k, tau_table, k1, y_new):
+        if rk4_step(y, dt, cmd, prm, k, tau_table, k1, y_new, ks, ys, obs_stage):
             status = STATUS_GAS_COLLAPSE
             break
         if crosses_contact(y, y_new, prm["stroke_limit"]):
@@ -694,10 +701,8 @@ def integrate_drop(
             for j in range(N_STATE):
                 y_sub[j] = y[j]
             for _ in range(CONTACT_SUBSTEPS):
-                ks = state_rates(
-                    y_sub[0], y_sub[1], y_sub[2], y_sub[3], y_sub[4], cmd, prm, k, tau_table
-                )
-                if rk4_step(y_sub, h, cmd, prm, k, tau_table, ks, y_new):
+                state_rates(y_sub, cmd, prm, k, tau_table, k1, obs_stage)
+                if rk4_step(y_sub, h, cmd, prm, k, tau_table, k1, y_new, ks, ys, obs_stage):
                     status = STATUS_GAS_COLLAPSE
                     break
                 for j in range(N_STATE):
@@ -742,21 +747,11 @@ MIN_ADAPTIVE_STEP = 1e-10
 
 
 @jitable
-def rates_row(ys, cmd, prm, k, tau_table, out):
-    """:func:`state_rates` of the state ``ys`` into ``out`` (the nine rates, then the observed
-    forces and pressures); returns the gauge gas pressure [Pa] (below -p_atm: the gas collapsed)."""
-    r = state_rates(ys[0], ys[1], ys[2], ys[3], ys[4], cmd, prm, k, tau_table)
-    for j in range(N_RATES):
-        out[j] = r[j]
-    return r[9]
-
-
-@jitable
-def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol):
+def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs, obs_new):
     """One Dormand-Prince step of size ``h`` from ``y`` (``stages[0]`` its rates): the
-    fifth-order result in ``y_new``, ``stages[6]`` the rates there. Returns the scaled error
-    norm max_j |e_j| / (rtol (scale_j + max(|y_j|, |y_new_j|))), inf if the gas collapses at a
-    stage or a value is not finite."""
+    fifth-order result in ``y_new``, ``stages[6]`` the rates there, ``obs_new`` what is observed
+    there (``obs``: scratch). Returns the scaled error norm max_j |e_j| / (rtol (scale_j +
+    max(|y_j|, |y_new_j|))), inf if the gas collapses at a stage or a value is not finite."""
     limit = -prm["atmospheric_pressure"]
     for i in range(1, 7):
         for j in range(N_STATE):
@@ -764,7 +759,8 @@ def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol):
             for m in range(i):
                 acc += DP_A[i, m] * stages[m, j]
             ys[j] = y[j] + h * acc
-        if rates_row(ys, cmd, prm, k, tau_table, stages[i]) < limit:
+        target = obs_new if i == 6 else obs
+        if state_rates(ys, cmd, prm, k, tau_table, stages[i], target) < limit:
             return np.inf
     err = 0.0
     for j in range(N_STATE):
@@ -805,28 +801,33 @@ def parabola_peak(t0, q0, t1, q1, t2, q2):
 
 
 @jitable
-def peaks_between_steps(t0, r0, t1, r1, t2, r2, first_open, summary):
+def peaks_between_steps(t0, o0, t1, o1, t2, o2, first_open, summary):
     """Raise the summary's peaks (stroke velocity both ways, strut, tire and damping force,
-    pressure drop) to the vertex of the parabola through three accepted steps where the middle
-    one is a local maximum: with steps of a millisecond, a peak between step points would
-    otherwise be missed by about its curvature times h^2."""
-    sd0, sd1, sd2 = r0[0] - r0[2], r1[0] - r1[2], r2[0] - r2[2]
+    pressure drop) to the vertex of the parabola through three accepted steps (their
+    observations ``o0``, ``o1``, ``o2``) where the middle one is a local maximum: with steps of
+    a millisecond, a peak between step points would otherwise be missed by about its curvature
+    times h^2."""
+    sd0, sd1, sd2 = o0["stroke_velocity"], o1["stroke_velocity"], o2["stroke_velocity"]
     summary["peak_stroke_velocity"] = max(
         summary["peak_stroke_velocity"], parabola_peak(t0, sd0, t1, sd1, t2, sd2)
     )
     summary["least_stroke_velocity"] = min(
         summary["least_stroke_velocity"], -parabola_peak(t0, -sd0, t1, -sd1, t2, -sd2)
     )
-    fp = parabola_peak(t0, r0[10], t1, r1[10], t2, r2[10])
+    name = "strut_force"
+    fp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
     summary["peak_strut_force"] = max(summary["peak_strut_force"], fp)
     summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], fp)
     if first_open:
         summary["first_peak_strut_force"] = max(summary["first_peak_strut_force"], fp)
-    tire = parabola_peak(t0, r0[11], t1, r1[11], t2, r2[11])
+    name = "tire_force"
+    tire = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
     summary["peak_tire_force"] = max(summary["peak_tire_force"], tire)
-    damp = parabola_peak(t0, r0[12], t1, r1[12], t2, r2[12])
+    name = "damping_force"
+    damp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
     summary["peak_damping_force"] = max(summary["peak_damping_force"], damp)
-    dp = parabola_peak(t0, r0[13], t1, r1[13], t2, r2[13])
+    name = "pressure_drop"
+    dp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
     summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], dp)
 
 
@@ -864,8 +865,12 @@ def integrate_adaptive(
     y_new = np.empty(N_STATE)
     ys = np.empty(N_STATE)
     yi = np.empty(N_STATE)
-    stages = np.empty((7, N_RATES))
+    fi = np.empty(N_STATE)
+    stages = np.empty((7, N_STATE))
     scale = np.empty(N_STATE)
+    # observations: scratch, then a ring of the previous, current and new accepted states
+    obs = np.zeros(4, OBSERVED_DTYPE)
+    i_prev, i_now, i_new = 1, 2, 3
     for j in range(N_STATE):
         y[j] = y0[j]
     if prm["coil_time_constant"] <= 0.0:
@@ -881,8 +886,8 @@ def integrate_adaptive(
     scale[2] = x_ref
     scale[3] = v_ref
     scale[4] = max(prm["current_max"], 1e-3)
-    rates_row(y, cmd, prm, k, tau_table, stages[0])
-    status = observe(y, stages[0], prm, summary)
+    state_rates(y, cmd, prm, k, tau_table, stages[0], obs[i_now])
+    status = observe(y, obs[i_now], prm, summary)
     n_rows = trace.shape[0]
     row = 0
     max_res = 0.0
@@ -891,12 +896,10 @@ def integrate_adaptive(
     steps = 0
     if status == STATUS_OK and n_rows > 0:
         residual, en = energy_residual(y, prm, e0)
-        record_row(trace, 0, 0.0, y, cmd, prm, stages[0], en, residual)
+        record_row(trace, 0, 0.0, y, cmd, prm, stages[0], obs[i_now], en, residual)
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
-    r_prev = np.zeros(N_RATES)
-    r_now = stages[0].copy()
     while status == STATUS_OK and t < end:
         if steps >= max_steps:
             status = STATUS_NONFINITE
@@ -904,7 +907,9 @@ def integrate_adaptive(
         if y[0] - y[2] > prm["stroke_limit"]:  # on the bottom stop: resolve the force pulse's peak
             h = min(h, h_contact)
         h = min(h, h_max, duration - t)
-        err = dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol)
+        err = dp_attempt(
+            y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs[0], obs[i_new]
+        )
         if not err <= 1.0:
             summary["rejected_steps"] += 1.0
             if err == np.inf:
@@ -918,21 +923,20 @@ def integrate_adaptive(
         while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
             tr = row * sample_period
             hermite(y, stages[0], y_new, stages[6], h, (tr - t) / h, yi)
-            ri = state_rates(yi[0], yi[1], yi[2], yi[3], yi[4], cmd, prm, k, tau_table)
+            state_rates(yi, cmd, prm, k, tau_table, fi, obs[0])
             residual, en = energy_residual(yi, prm, e0)
             max_res = max(max_res, abs(residual))
-            record_row(trace, row, tr, yi, cmd, prm, ri, en, residual)
+            record_row(trace, row, tr, yi, cmd, prm, fi, obs[0], en, residual)
             row += 1
         for j in range(N_STATE):
             y[j] = y_new[j]
-        for j in range(N_RATES):
             stages[0, j] = stages[6, j]
         first_open = summary["first_compression_done"] == 0.0
-        status = observe(y, stages[0], prm, summary)
-        peaks_between_steps(t_prev, r_prev, t, r_now, t_new, stages[0], first_open, summary)
-        for j in range(N_RATES):
-            r_prev[j] = r_now[j]
-            r_now[j] = stages[0, j]
+        status = observe(y, obs[i_new], prm, summary)
+        peaks_between_steps(
+            t_prev, obs[i_prev], t, obs[i_now], t_new, obs[i_new], first_open, summary
+        )
+        i_prev, i_now, i_new = i_now, i_new, i_prev
         t_prev = t
         t = t_new
         steps += 1
@@ -1069,11 +1073,10 @@ def run_batch(y0s, dts, n_steps, prms, k, tau_table, kind, cparams, t_table, i_t
 
 
 def rates_vector(y, current_command, prm, k, tau_table, out):
-    """Kernel: the state derivative as an array (for scipy's solve_ivp reference)."""
-    r = state_rates(y[0], y[1], y[2], y[3], y[4], current_command, prm, k, tau_table)
-    for j in range(N_STATE):
-        out[j] = r[j]
-    return r[9]
+    """Kernel: the state derivative as an array (for scipy's solve_ivp reference); returns the
+    gauge gas pressure [Pa]."""
+    obs = np.zeros(1, OBSERVED_DTYPE)
+    return state_rates(y, current_command, prm, k, tau_table, out, obs[0])
 
 
 def observe_rows(times, states, command, prm, k, tau_table, out):
@@ -1081,9 +1084,11 @@ def observe_rows(times, states, command, prm, k, tau_table, out):
     e0 = np.sum(
         np.array(mechanical_energy(states[0, 0], states[0, 1], states[0, 2], states[0, 3], prm))
     )
+    rates = np.empty(N_STATE)
+    obs = np.zeros(1, OBSERVED_DTYPE)
     for j in range(times.shape[0]):
         y = states[j]
-        r = state_rates(y[0], y[1], y[2], y[3], y[4], command, prm, k, tau_table)
+        state_rates(y, command, prm, k, tau_table, rates, obs[0])
         en = mechanical_energy(y[0], y[1], y[2], y[3], prm)
         residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
-        record_row(out, j, times[j], y, command, prm, r, en, residual)
+        record_row(out, j, times[j], y, command, prm, rates, obs[0], en, residual)
