@@ -14,7 +14,6 @@ from . import dynamics as dy
 from .controllers import controller_from
 from .prepare import (
     ADAPTIVE_RTOL,
-    CONTACT_STEP,
     MAX_ADAPTIVE_STEP,
     MAX_STEPS,
     batch_time_steps,
@@ -246,7 +245,6 @@ def _batch_chunk(job):
             ADAPTIVE_RTOL,
             h0s,
             MAX_ADAPTIVE_STEP,
-            CONTACT_STEP,
             MAX_STEPS,
             prms,
             k,

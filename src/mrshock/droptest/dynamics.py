@@ -786,49 +786,132 @@ def hermite(y, f0, y1, f1, h, theta, out):
         out[j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
 
 
+#: Quantities whose peaks :func:`peaks_between_steps` refines between steps: stroke, stroke
+#: velocity (compression), its negative (rebound), strut, tire and damping force, pressure drop.
+PEAK_STROKE, PEAK_COMPRESSION, PEAK_REBOUND, PEAK_STRUT, PEAK_TIRE, PEAK_DAMPING, PEAK_DP = range(7)
+
+#: A local maximum between steps is refined when the parabola through the three steps comes
+#: within this fraction of the run's peak so far (lower ones cannot raise it).
+PEAK_REFINE_MARGIN = 1e-3
+
+
 @jitable
-def parabola_peak(t0, q0, t1, q1, t2, q2):
-    """The vertex value of the parabola through three samples if the middle one is a local
-    maximum (q1 >= q0, q1 > q2), else -inf."""
-    if not (q1 >= q0 and q1 > q2 and t0 >= 0.0):
-        return -np.inf
+def peak_quantity(code, y, obs):
+    """The value of peak quantity ``code`` (``PEAK_*``) at state ``y`` observed as ``obs``."""
+    if code == PEAK_STROKE:
+        return y[0] - y[2]
+    if code == PEAK_COMPRESSION:
+        return obs["stroke_velocity"]
+    if code == PEAK_REBOUND:
+        return -obs["stroke_velocity"]
+    if code == PEAK_STRUT:
+        return obs["strut_force"]
+    if code == PEAK_TIRE:
+        return obs["tire_force"]
+    if code == PEAK_DAMPING:
+        return obs["damping_force"]
+    return obs["pressure_drop"]
+
+
+@jitable
+def parabola_vertex(t0, q0, t1, q1, t2, q2):
+    """(time, value) of the vertex of the parabola through three samples, (t1, -inf) if it
+    opens upward (no maximum)."""
     d1 = (q1 - q0) / (t1 - t0)
     a = ((q2 - q1) / (t2 - t1) - d1) / (t2 - t0)
     if not a < 0.0:
-        return -np.inf
+        return t1, -np.inf
     tp = min(max(0.5 * (t0 + t1) - d1 / (2.0 * a), t0), t2)
-    return q0 + d1 * (tp - t0) + a * (tp - t0) * (tp - t1)
+    return tp, q0 + d1 * (tp - t0) + a * (tp - t0) * (tp - t1)
 
 
 @jitable
-def peaks_between_steps(t0, o0, t1, o1, t2, o2, first_open, summary):
-    """Raise the summary's peaks (stroke velocity both ways, strut, tire and damping force,
-    pressure drop) to the vertex of the parabola through three accepted steps (their
-    observations ``o0``, ``o1``, ``o2``) where the middle one is a local maximum: with steps of
-    a millisecond, a peak between step points would otherwise be missed by about its curvature
-    times h^2."""
-    sd0, sd1, sd2 = o0["stroke_velocity"], o1["stroke_velocity"], o2["stroke_velocity"]
-    summary["peak_stroke_velocity"] = max(
-        summary["peak_stroke_velocity"], parabola_peak(t0, sd0, t1, sd1, t2, sd2)
-    )
-    summary["least_stroke_velocity"] = min(
-        summary["least_stroke_velocity"], -parabola_peak(t0, -sd0, t1, -sd1, t2, -sd2)
-    )
-    name = "strut_force"
-    fp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
-    summary["peak_strut_force"] = max(summary["peak_strut_force"], fp)
-    summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], fp)
-    if first_open:
-        summary["first_peak_strut_force"] = max(summary["first_peak_strut_force"], fp)
-    name = "tire_force"
-    tire = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
-    summary["peak_tire_force"] = max(summary["peak_tire_force"], tire)
-    name = "damping_force"
-    damp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
-    summary["peak_damping_force"] = max(summary["peak_damping_force"], damp)
-    name = "pressure_drop"
-    dp = parabola_peak(t0, o0[name], t1, o1[name], t2, o2[name])
-    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], dp)
+def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, yi, fi, obs):
+    """The maximum of peak quantity ``code`` over the two steps ``steps`` = (t_a, y_a, f_a, t_b,
+    y_b, f_b, t_c, y_c, f_c) (accepted states and their rates), the middle sample (t1, q1) the
+    largest of three: successive parabolic interpolation on the cubic Hermite interpolant of the
+    steps, the quantity evaluated at the interpolated state (:func:`state_rates`), until the
+    vertex moves by less than 1e-6 of the two steps (at most 8 evaluations). Returns the largest
+    value evaluated."""
+    ta, ya, fa, tb, yb, fb, tc, yc, fc = steps
+    for _ in range(8):
+        tp, _q = parabola_vertex(t0, q0, t1, q1, t2, q2)
+        if _q == -np.inf or abs(tp - t1) <= 1e-6 * (tc - ta) or tp <= t0 or tp >= t2:
+            break
+        if tp <= tb:
+            hermite(ya, fa, yb, fb, tb - ta, (tp - ta) / (tb - ta), yi)
+        else:
+            hermite(yb, fb, yc, fc, tc - tb, (tp - tb) / (tc - tb), yi)
+        if code != PEAK_STROKE:
+            state_rates(yi, cmd, prm, k, tau_table, fi, obs)
+        qp = peak_quantity(code, yi, obs)
+        if qp >= q1:  # the new best: the old middle bounds it on its side
+            if tp < t1:
+                t2, q2 = t1, q1
+            else:
+                t0, q0 = t1, q1
+            t1, q1 = tp, qp
+        elif tp < t1:
+            t0, q0 = tp, qp
+        else:
+            t2, q2 = tp, qp
+    return q1
+
+
+@jitable
+def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, scratch, summary):
+    """Raise the summary's peaks (stroke, stroke velocity both ways, strut, tire and damping
+    force, pressure drop) to the maximum between the three accepted steps ``steps`` (see
+    :func:`refine_peak`; ``o0``, ``o1``, ``o2`` their observations) where the middle one is a
+    local maximum that could raise the run's peak: with steps of a millisecond, a peak between
+    step points would otherwise be missed by about its curvature times h^2. ``scratch``: (yi,
+    fi, obs) work space."""
+    ta, ya, _fa, tb, yb, _fb, tc, yc, _fc = steps
+    if ta < 0.0:
+        return
+    yi, fi, obs = scratch
+    for code in range(7):
+        q0 = peak_quantity(code, ya, o0)
+        q1 = peak_quantity(code, yb, o1)
+        q2 = peak_quantity(code, yc, o2)
+        if not (q1 >= q0 and q1 > q2):
+            continue
+        if code == PEAK_STROKE:
+            best = summary["peak_stroke"]
+        elif code == PEAK_COMPRESSION:
+            best = summary["peak_stroke_velocity"]
+        elif code == PEAK_REBOUND:
+            best = -summary["least_stroke_velocity"]
+        elif code == PEAK_STRUT:
+            best = summary["peak_strut_force"]
+            if first_open:
+                best = min(best, summary["first_peak_strut_force"])
+        elif code == PEAK_TIRE:
+            best = summary["peak_tire_force"]
+        elif code == PEAK_DAMPING:
+            best = summary["peak_damping_force"]
+        else:
+            best = summary["peak_pressure_drop"]
+        if parabola_vertex(ta, q0, tb, q1, tc, q2)[1] < best - PEAK_REFINE_MARGIN * abs(best):
+            continue
+        q = refine_peak(code, steps, ta, q0, tb, q1, tc, q2, cmd, prm, k, tau_table, yi, fi, obs)
+        if code == PEAK_STROKE:
+            summary["peak_stroke"] = max(summary["peak_stroke"], q)
+        elif code == PEAK_COMPRESSION:
+            summary["peak_stroke_velocity"] = max(summary["peak_stroke_velocity"], q)
+        elif code == PEAK_REBOUND:
+            summary["least_stroke_velocity"] = min(summary["least_stroke_velocity"], -q)
+        elif code == PEAK_STRUT:
+            summary["peak_strut_force"] = max(summary["peak_strut_force"], q)
+            summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], q)
+            if first_open:
+                summary["first_peak_strut_force"] = max(summary["first_peak_strut_force"], q)
+        elif code == PEAK_TIRE:
+            summary["peak_tire_force"] = max(summary["peak_tire_force"], q)
+        elif code == PEAK_DAMPING:
+            summary["peak_damping_force"] = max(summary["peak_damping_force"], q)
+        else:
+            summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], q)
 
 
 @jitable
@@ -838,7 +921,6 @@ def integrate_adaptive(
     rtol,
     h0,
     h_max,
-    h_contact,
     max_steps,
     sample_period,
     energy_every,
@@ -853,10 +935,11 @@ def integrate_adaptive(
     control (:func:`dp_attempt`, local error per step below ``rtol`` of each state plus its scale:
     stroke limit, touchdown speed, current range, impact energy). The step shrinks by itself where
     the forces bend sharply (end-stop and tire contacts, stroke reversals through the smoothed
-    jump) and grows in between, up to ``h_max``; on the bottom stop it is at most ``h_contact``,
-    so the stop's force pulse (the run's peak force when it bottoms) is sampled finely enough.
+    jump) and grows in between, up to ``h_max``.
 
-    Peaks and energies are observed at every accepted step; trace rows, every ``sample_period``
+    Peaks and energies are observed at every accepted step, and a peak between steps (the
+    bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
+    (:func:`peaks_between_steps`); trace rows, every ``sample_period``
     from t = 0, are the cubic Hermite interpolant of the step's end states and rates (the output
     sampling does not set the step), with the forces evaluated at the interpolated state.
     Returns the number of trace rows written.
@@ -868,9 +951,12 @@ def integrate_adaptive(
     fi = np.empty(N_STATE)
     stages = np.empty((7, N_STATE))
     scale = np.empty(N_STATE)
+    y_prev = np.zeros(N_STATE)
+    f_prev = np.zeros(N_STATE)
     # observations: scratch, then a ring of the previous, current and new accepted states
-    obs = np.zeros(4, OBSERVED_DTYPE)
-    i_prev, i_now, i_new = 1, 2, 3
+    obs = np.zeros(5, OBSERVED_DTYPE)
+    i_prev, i_now, i_new = 2, 3, 4
+    scratch = (yi, fi, obs[1])
     for j in range(N_STATE):
         y[j] = y0[j]
     if prm["coil_time_constant"] <= 0.0:
@@ -904,8 +990,6 @@ def integrate_adaptive(
         if steps >= max_steps:
             status = STATUS_NONFINITE
             break
-        if y[0] - y[2] > prm["stroke_limit"]:  # on the bottom stop: resolve the force pulse's peak
-            h = min(h, h_contact)
         h = min(h, h_max, duration - t)
         err = dp_attempt(
             y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs[0], obs[i_new]
@@ -928,14 +1012,27 @@ def integrate_adaptive(
             max_res = max(max_res, abs(residual))
             record_row(trace, row, tr, yi, cmd, prm, fi, obs[0], en, residual)
             row += 1
+        first_open = summary["first_compression_done"] == 0.0
+        status = observe(y_new, obs[i_new], prm, summary)
+        steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
+        peaks_between_steps(
+            steps3,
+            obs[i_prev],
+            obs[i_now],
+            obs[i_new],
+            first_open,
+            cmd,
+            prm,
+            k,
+            tau_table,
+            scratch,
+            summary,
+        )
         for j in range(N_STATE):
+            y_prev[j] = y[j]
+            f_prev[j] = stages[0, j]
             y[j] = y_new[j]
             stages[0, j] = stages[6, j]
-        first_open = summary["first_compression_done"] == 0.0
-        status = observe(y, obs[i_new], prm, summary)
-        peaks_between_steps(
-            t_prev, obs[i_prev], t, obs[i_now], t_new, obs[i_new], first_open, summary
-        )
         i_prev, i_now, i_new = i_now, i_new, i_prev
         t_prev = t
         t = t_new
@@ -990,7 +1087,6 @@ def run_adaptive(
     rtol,
     h0,
     h_max,
-    h_contact,
     max_steps,
     sample_period,
     prm,
@@ -1007,7 +1103,6 @@ def run_adaptive(
         rtol,
         h0,
         h_max,
-        h_contact,
         max_steps,
         sample_period,
         1,
@@ -1021,7 +1116,7 @@ def run_adaptive(
 
 
 def run_batch_adaptive(
-    y0s, duration, rtol, h0s, h_max, h_contact, max_steps, prms, k, tau_table, cmds, summaries
+    y0s, duration, rtol, h0s, h_max, max_steps, prms, k, tau_table, cmds, summaries
 ):
     """Kernel: many drops at constant currents (rows of ``y0s``, ``prms``, ``cmds``) by the
     adaptive Dormand-Prince step, summaries only."""
@@ -1033,7 +1128,6 @@ def run_batch_adaptive(
             rtol,
             h0s[j],
             h_max,
-            h_contact,
             max_steps,
             1.0,
             BATCH_ENERGY_EVERY,

@@ -154,11 +154,8 @@ MAX_STEPS = 50_000_000
 ADAPTIVE_RTOL = 1e-8
 
 
-#: Largest adaptive step [s], and the largest while the strut is on an end stop.
+#: Largest adaptive step [s].
 MAX_ADAPTIVE_STEP = 2e-3
-
-
-CONTACT_STEP = 1e-4
 
 
 #: A step that fits a run this long [s] into :data:`MAX_STEPS` is sound: a longer run is refused

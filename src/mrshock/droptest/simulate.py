@@ -24,7 +24,6 @@ from .controllers import controller_from
 from .far23 import limit_drop_height_far23_725a, reserve_drop_height_far23_727
 from .prepare import (
     ADAPTIVE_RTOL,
-    CONTACT_STEP,
     MAX_ADAPTIVE_STEP,
     MAX_STEPS,
     check_current,
@@ -203,7 +202,6 @@ def simulate_drop(
             ADAPTIVE_RTOL,
             dt_target,
             MAX_ADAPTIVE_STEP,
-            CONTACT_STEP,
             MAX_STEPS,
             1.0 / sample_rate,
             prm,
