@@ -1,5 +1,6 @@
 """Batches of drops: arrays of touchdown conditions, currents and masses (or a list of rigs) run by
-the compiled kernel in chunks, on forked workers for large batches; one summary table."""
+the compiled kernel in chunks, on threads for large batches (the kernels release the GIL); one
+summary table."""
 
 from __future__ import annotations
 
@@ -25,9 +26,9 @@ from .prepare import (
 from .result import (
     RESIDUAL_LIMIT,
     check_limit_load_factor,
-    drop_summary,
     raise_status,
     residual_error,
+    summary_table,
 )
 from .rig import Rig
 from .touchdown import impact_energy_eq39, sink_speed_for, static_terms
@@ -74,9 +75,9 @@ def simulate_drops(
     ``current`` [A] (constant per drop; or one ``controller`` for all), ``sprung_mass`` and
     ``unsprung_mass`` [kg] overriding the rig's. ``rig`` may be a list of rigs (one per drop).
     ``progress=True`` shows a rich progress bar, advanced after each chunk. ``workers``:
-    processes to run the chunks of ``chunk`` drops on (default: every core for batches of 1000
-    drops or more, else 1). ``chunk`` defaults to a fiftieth of the batch (1 to 250 drops), so the
-    bar moves in about 50 real steps.
+    threads to run the chunks of ``chunk`` drops on, each taking the next chunk when it is done
+    (default: every core for batches of 1000 drops or more, else 1). ``chunk`` defaults to a
+    fiftieth of the batch (1 to 250 drops), so the bar moves in about 50 real steps.
     """
     import pandas as pd
 
@@ -172,18 +173,48 @@ def simulate_drops(
         prm["current_max"],
     )
     summaries = np.zeros(n, dy.SUMMARY_DTYPE)
-    # compile (or load) once, before any worker forks
-    compile_kernel(dy.run_batch_adaptive if adaptive else dy.run_batch)
+    kernel = _batch_kernel(adaptive)  # compile (or load) once, before any thread starts
     chunk = default_chunk(n) if chunk is None else max(1, int(chunk))
     spans = [(a, min(a + chunk, n)) for a in range(0, n, chunk)]
     if adaptive:
         y0s[:, 4] = np.clip(cur_b, prm["current_min"], prm["current_max"])
-        jobs = [(duration, y0s[a:b], dts[a:b], prms[a:b], k, tau, y0s[a:b, 4]) for a, b in spans]
+        cmds = np.ascontiguousarray(y0s[:, 4])
+
+        def run(span):
+            a, b = span
+            kernel(
+                y0s[a:b],
+                duration,
+                ADAPTIVE_RTOL,
+                dts[a:b],
+                MAX_ADAPTIVE_STEP,
+                MAX_STEPS,
+                prms[a:b],
+                k,
+                tau,
+                cmds[a:b],
+                summaries[a:b],
+            )
+            return b - a
     else:
-        jobs = [
-            (y0s[a:b], dts[a:b], steps[a:b], prms[a:b], k, tau, kind, cparams[a:b], t_tab, i_tab)
-            for a, b in spans
-        ]
+
+        def run(span):
+            a, b = span
+            kernel(
+                y0s[a:b],
+                dts[a:b],
+                steps[a:b],
+                prms[a:b],
+                k,
+                tau,
+                kind,
+                cparams[a:b],
+                t_tab,
+                i_tab,
+                summaries[a:b],
+            )
+            return b - a
+
     workers = _worker_count(workers, n)
     bar = task = None
     if progress:
@@ -194,37 +225,31 @@ def simulate_drops(
         task = bar.add_task("drops", total=n)
     try:
         if workers > 1:
-            import multiprocessing
-            from concurrent.futures import ProcessPoolExecutor
+            from concurrent.futures import ThreadPoolExecutor
 
-            ctx = multiprocessing.get_context("fork")
-            with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-                for (a, b), out in zip(spans, pool.map(_batch_chunk, jobs)):
-                    summaries[a:b] = out
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                for done in pool.map(run, spans):
                     if bar is not None:
-                        bar.update(task, advance=b - a)
+                        bar.update(task, advance=done)
         else:
-            for (a, b), job in zip(spans, jobs):
-                summaries[a:b] = _batch_chunk(job)
+            for span in spans:
+                done = run(span)
                 if bar is not None:
-                    bar.update(task, advance=b - a)
+                    bar.update(task, advance=done)
     finally:
         if bar is not None:
             bar.stop()
     if adaptive:  # the mean step each drop took
         dts = summaries["end_time"] / np.maximum(summaries["steps"], 1.0)
-    rows = []
-    for j in range(n):
+    bad = np.flatnonzero(summaries["status"] != dy.STATUS_OK)
+    if bad.size:
+        j = int(bad[0])
         raise_status(
             int(summaries[j]["status"]), dts[j], summaries[j]["steps"], time_step is not None
         )
-        row = drop_summary(
-            summaries[j], prms[j], float(v0[j]), float(ie[j]), limit_load_factor
-        ).to_record()
-        row["current [A]"] = float(cur_b[j]) if ctrl is None else float("nan")
-        row["time_step [s]"] = float(dts[j])
-        rows.append(row)
-    df = pd.DataFrame(rows)
+    df = summary_table(summaries, prms, v0, ie, limit_load_factor)
+    df["current [A]"] = cur_b if ctrl is None else np.nan
+    df["time_step [s]"] = dts
     worst = df["energy_residual_relative [-]"].to_numpy()
     if np.any(worst > RESIDUAL_LIMIT):
         j = int(np.argmax(worst))
@@ -234,26 +259,7 @@ def simulate_drops(
     return df
 
 
-def _batch_chunk(job):
-    """Run one chunk of a batch (in this process or a forked worker); returns its summaries."""
-    if len(job) == 7:  # constant currents, adaptive step
-        duration, y0s, h0s, prms, k, tau, cmds = job
-        out = np.zeros(y0s.shape[0], dy.SUMMARY_DTYPE)
-        compile_kernel(dy.run_batch_adaptive)(
-            y0s,
-            duration,
-            ADAPTIVE_RTOL,
-            h0s,
-            MAX_ADAPTIVE_STEP,
-            MAX_STEPS,
-            prms,
-            k,
-            tau,
-            np.ascontiguousarray(cmds),
-            out,
-        )
-        return out
-    y0s, dts, steps, prms, k, tau, kind, cparams, t_tab, i_tab = job
-    out = np.zeros(y0s.shape[0], dy.SUMMARY_DTYPE)
-    compile_kernel(dy.run_batch)(y0s, dts, steps, prms, k, tau, kind, cparams, t_tab, i_tab, out)
-    return out
+def _batch_kernel(adaptive):
+    """The compiled batch kernel (adaptive step at constant currents, or RK4), releasing the GIL
+    so that chunks run on threads side by side."""
+    return compile_kernel(dy.run_batch_adaptive if adaptive else dy.run_batch, nogil=True)

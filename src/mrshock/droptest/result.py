@@ -5,7 +5,7 @@ errors of a run that did not converge."""
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 import numpy as np
@@ -159,74 +159,95 @@ class DropSummary(RecordMapping):
         return f"DropSummary({self.to_record()})"
 
 
-def drop_summary(sv, prm, sink_speed, impact_energy, limit_load_factor=None) -> DropSummary:
-    """The :class:`DropSummary` from the kernel's summary vector, with the FAR 23 verdict if a
-    limit load factor is given."""
+def summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor=None) -> dict:
+    """{:class:`DropSummary` field name: value} from the kernel's summary records ``sv`` and
+    parameter records ``prm`` (one drop, or arrays of drops: then arrays), with the FAR 23 verdict
+    if a limit load factor is given."""
     ms, mu, g, lift = prm["sprung_mass"], prm["unsprung_mass"], prm["gravity"], prm["lift_fraction"]
-    peak_strut = sv["first_peak_strut_force"]
+
+    def ratio(num, den):
+        num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
+        return np.divide(num, den, out=np.zeros(np.broadcast(num, den).shape), where=den > 0)
+
     s_peak = sv["first_peak_stroke"]
-    eff_strut = (
-        sv["strut_work_first_peak"] / (peak_strut * s_peak) if peak_strut * s_peak > 0 else 0.0
-    )
+    eff_strut = ratio(sv["strut_work_first_peak"], sv["first_peak_strut_force"] * s_peak)
     xs_peak = sv["first_peak_sprung_displacement"]
-    eff_gear = (
-        sv["gear_work_first_peak"] / (sv["peak_tire_force"] * xs_peak)
-        if sv["peak_tire_force"] * xs_peak > 0
-        else 0.0
-    )
+    eff_gear = ratio(sv["gear_work_first_peak"], sv["peak_tire_force"] * xs_peak)
     n_j = sv["peak_sprung_deceleration"] / g + 1.0
-    height = sink_speed**2 / (2.0 * g)
+    height = np.asarray(sink_speed) ** 2 / (2.0 * g)
     n = load_factor_far23(
         n_j, effective_weight_ratio(height, sv["peak_sprung_displacement"], lift), lift
     )
-    bottomed = bool(sv["peak_stroke"] > prm["stroke_limit"])
-    verdict = {}
+    bottomed = sv["peak_stroke"] > prm["stroke_limit"]
+    cols = {
+        "sink_speed": sink_speed,
+        "impact_energy": impact_energy,
+        "peak_stroke": sv["peak_stroke"],
+        "peak_stroke_velocity": sv["peak_stroke_velocity"],
+        "peak_rebound_velocity": -sv["least_stroke_velocity"],
+        "peak_strut_force": sv["peak_strut_force"],
+        "peak_damping_force": sv["peak_damping_force"],
+        "peak_pressure_drop": sv["peak_pressure_drop"],
+        "peak_tire_force": sv["peak_tire_force"],
+        "peak_tire_deflection": sv["peak_tire_deflection"],
+        "peak_current": sv["peak_current"],
+        "load_factor_drop_nj": n_j,
+        "load_factor": n,
+        "damper_dissipated": sv["damper_dissipated"],
+        "friction_dissipated": sv["friction_dissipated"],
+        "tire_dissipated": sv["tire_dissipated"],
+        "stop_dissipated": sv["stop_dissipated"],
+        "total_dissipated": sv["damper_dissipated"]
+        + sv["friction_dissipated"]
+        + sv["tire_dissipated"]
+        + sv["stop_dissipated"],
+        "gas_stored": sv["gas_energy"],
+        "tire_stored": sv["tire_energy"],
+        "stop_stored": sv["stop_energy"],
+        "kinetic_final": sv["kinetic_energy"],
+        "energy_residual": sv["energy_residual"],
+        "energy_residual_relative": ratio(sv["max_energy_residual"], impact_energy),
+        "strut_efficiency": eff_strut,
+        "gear_efficiency": eff_gear,
+        "bottomed": bottomed,
+        "final_stroke": sv["final_stroke"],
+        "final_tire_deflection": sv["final_tire_deflection"],
+        "sprung_mass": ms,
+        "unsprung_mass": mu,
+    }
     if limit_load_factor is not None:
-        verdict = {
-            "limit_load_factor": float(limit_load_factor),
-            "far23_pass": bool(n <= limit_load_factor and not bottomed),
-        }
-    f = float
+        cols["limit_load_factor"] = float(limit_load_factor)
+        cols["far23_pass"] = (n <= limit_load_factor) & ~bottomed
+    return cols
+
+
+def drop_summary(sv, prm, sink_speed, impact_energy, limit_load_factor=None) -> DropSummary:
+    """The :class:`DropSummary` of one drop from the kernel's summary record
+    (:func:`summary_columns`)."""
+    cols = summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor)
     return DropSummary(
-        sink_speed=f(sink_speed),
-        impact_energy=f(impact_energy),
-        peak_stroke=f(sv["peak_stroke"]),
-        peak_stroke_velocity=f(sv["peak_stroke_velocity"]),
-        peak_rebound_velocity=f(-sv["least_stroke_velocity"]),
-        peak_strut_force=f(sv["peak_strut_force"]),
-        peak_damping_force=f(sv["peak_damping_force"]),
-        peak_pressure_drop=f(sv["peak_pressure_drop"]),
-        peak_tire_force=f(sv["peak_tire_force"]),
-        peak_tire_deflection=f(sv["peak_tire_deflection"]),
-        peak_current=f(sv["peak_current"]),
-        load_factor_drop_nj=f(n_j),
-        load_factor=f(n),
-        damper_dissipated=f(sv["damper_dissipated"]),
-        friction_dissipated=f(sv["friction_dissipated"]),
-        tire_dissipated=f(sv["tire_dissipated"]),
-        stop_dissipated=f(sv["stop_dissipated"]),
-        total_dissipated=f(
-            sv["damper_dissipated"]
-            + sv["friction_dissipated"]
-            + sv["tire_dissipated"]
-            + sv["stop_dissipated"]
-        ),
-        gas_stored=f(sv["gas_energy"]),
-        tire_stored=f(sv["tire_energy"]),
-        stop_stored=f(sv["stop_energy"]),
-        kinetic_final=f(sv["kinetic_energy"]),
-        energy_residual=f(sv["energy_residual"]),
-        energy_residual_relative=f(sv["max_energy_residual"] / impact_energy)
-        if impact_energy > 0
-        else 0.0,
-        strut_efficiency=f(eff_strut),
-        gear_efficiency=f(eff_gear),
-        bottomed=bottomed,
-        final_stroke=f(sv["final_stroke"]),
-        final_tire_deflection=f(sv["final_tire_deflection"]),
-        sprung_mass=f(ms),
-        unsprung_mass=f(mu),
-        **verdict,
+        **{
+            name: bool(v) if name in ("bottomed", "far23_pass") else float(v)
+            for name, v in cols.items()
+        }
+    )
+
+
+def summary_table(sv, prm, sink_speed, impact_energy, limit_load_factor=None):
+    """The summary table (pandas DataFrame, one row per drop, the columns of
+    :meth:`DropSummary.to_record`) of arrays of kernel summary and parameter records."""
+    import pandas as pd
+
+    from ..results import record_key
+
+    cols = summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor)
+    n = len(sv)
+    return pd.DataFrame(
+        {
+            record_key(f): np.broadcast_to(cols[f.name], (n,))
+            for f in fields(DropSummary)
+            if f.name in cols
+        }
     )
 
 
