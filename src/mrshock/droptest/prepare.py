@@ -290,9 +290,10 @@ _PREPARED_SIZE = 8
 
 def prepare(design, rig, losses="total") -> Prepared:
     """Check a design on a rig (``rig``: a Rig, a built-in name or a TOML path) and pack it for
-    the kernel (:class:`Prepared`). The checks run every call; the packing (the yield-stress
-    table, the coil's limits, the stable step, the static balance) is kept for the last few
-    design/rig pairs, so repeated drops of one design pay it once.
+    the kernel (:class:`Prepared`). The checks of the rig against the design and the packing
+    (the yield-stress table, the coil's limits, the stable step, the static balance) are kept
+    for the last few design/rig pairs (both are frozen: a pair that passed once passes again),
+    so repeated drops of one design pay them once.
 
     Raises
     ------
@@ -300,11 +301,11 @@ def prepare(design, rig, losses="total") -> Prepared:
         A bad rig or rig file, a rig that does not fit the design, an unknown loss model.
     """
     rig = load_rig(rig)
-    check_rig(design, rig)
     key = (id(design), id(rig), losses)
     hit = _PREPARED.get(key)
     if hit is not None and hit[0] is design and hit[1] is rig:
         return hit[2]
+    check_rig(design, rig)
     prm, k, tau = kernel_parameters(design, rig, losses)
     z1, ds, s0 = static_terms(design, rig)
     out = Prepared(

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._jit import select
 from ..errors import InputError, SolverError
 from ..inputs import finite_array
 from ..results import RecordMapping, Result, quantity
@@ -161,13 +162,13 @@ class DropSummary(RecordMapping):
 
 def summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor=None) -> dict:
     """{:class:`DropSummary` field name: value} from the kernel's summary records ``sv`` and
-    parameter records ``prm`` (one drop, or arrays of drops: then arrays), with the FAR 23 verdict
-    if a limit load factor is given."""
+    parameter records ``prm`` (arrays of drops: then arrays; or one drop's fields as Python
+    floats, {name: value}), with the FAR 23 verdict if a limit load factor is given."""
     ms, mu, g, lift = prm["sprung_mass"], prm["unsprung_mass"], prm["gravity"], prm["lift_fraction"]
 
-    def ratio(num, den):
-        num, den = np.asarray(num, dtype=float), np.asarray(den, dtype=float)
-        return np.divide(num, den, out=np.zeros(np.broadcast(num, den).shape), where=den > 0)
+    def ratio(num, den):  # num / den, 0 where den <= 0
+        ok = den > 0
+        return select(ok, num / select(ok, den, 1.0), 0.0)
 
     s_peak = sv["first_peak_stroke"]
     eff_strut = ratio(sv["strut_work_first_peak"], sv["first_peak_strut_force"] * s_peak)
@@ -217,19 +218,30 @@ def summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor=None) 
     }
     if limit_load_factor is not None:
         cols["limit_load_factor"] = float(limit_load_factor)
-        cols["far23_pass"] = (n <= limit_load_factor) & ~bottomed
+        cols["far23_pass"] = select(bottomed, False, n <= limit_load_factor)
     return cols
 
 
-def drop_summary(sv, prm, sink_speed, impact_energy, limit_load_factor=None) -> DropSummary:
+def drop_summary(sv, prm, sink_speed, impact_energy, limit_load_factor=None, **run) -> DropSummary:
     """The :class:`DropSummary` of one drop from the kernel's summary record
-    (:func:`summary_columns`)."""
-    cols = summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor)
+    (:func:`summary_columns`); ``run``: the fields that describe the run (time_step,
+    controller, ...)."""
+    as_floats = {}
+    for name, rec in (("sv", sv), ("prm", prm)):
+        as_floats[name] = dict(zip(rec.dtype.names, rec.item()))
+    cols = summary_columns(
+        as_floats["sv"],
+        as_floats["prm"],
+        float(sink_speed),
+        float(impact_energy),
+        limit_load_factor,
+    )
     return DropSummary(
         **{
             name: bool(v) if name in ("bottomed", "far23_pass") else float(v)
             for name, v in cols.items()
-        }
+        },
+        **run,
     )
 
 

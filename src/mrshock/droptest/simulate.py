@@ -195,7 +195,7 @@ def simulate_drop(
         # the explicit step's stability bounds the adaptive one too: refuse the same rigs
         check_run_size(design, rig, losses, dt_target, duration, sample_rate)
         n_rows = math.floor(duration * sample_rate * (1.0 + 1e-12)) + 1
-        trace = np.zeros(n_rows, dy.TRACE_DTYPE)
+        trace = np.empty(n_rows, dy.TRACE_DTYPE)  # the kernel writes rows[:returned]
         rows = compile_kernel(dy.run_adaptive)(
             y0,
             duration,
@@ -217,24 +217,27 @@ def simulate_drop(
         check_run_size(design, rig, losses, dt, duration, sample_rate)
         every = round(1.0 / (sample_rate * dt))
         n_steps = round(duration / dt)
-        trace = np.zeros(n_steps // every + 1, dy.TRACE_DTYPE)
+        trace = np.empty(n_steps // every + 1, dy.TRACE_DTYPE)
         rows = compile_kernel(dy.run_single)(
             y0, dt, n_steps, every, prm, k, tau, kind, cparams, t_tab, i_tab, trace, sv
         )
     raise_status(int(sv["status"]), dt, sv["steps"], time_step is not None)
-    summary = drop_summary(sv, prm, v0, ie, limit_load_factor)
-    if summary.energy_residual_relative > RESIDUAL_LIMIT:
-        raise residual_error(
-            f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
-        )
     label = getattr(ctrl, "label", None)
-    summary = replace(
-        summary,
+    summary = drop_summary(
+        sv,
+        prm,
+        v0,
+        ie,
+        limit_load_factor,
         time_step=dt,
         controller=label(design.current_range) if label else repr(ctrl),
         target_force=float(cparams[0]) if kind == dy.CTRL_PLATEAU else None,
         losses=losses,
     )
+    if summary.energy_residual_relative > RESIDUAL_LIMIT:
+        raise residual_error(
+            f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
+        )
     # plain object labels: pandas' arrow-backed string inference costs ~1 ms per frame here
     df = pd.DataFrame(
         trace[:rows].view(np.float64).reshape(rows, dy.N_TRACE),
