@@ -965,3 +965,76 @@ def test_summary_is_a_frozen_result_with_units_in_its_metadata(paper_drop):
         paper_drop.summary = None
     with pytest.raises(KeyError):
         s["far23_pass [-]"]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("current", [0.0, 1.5])
+def test_adaptive_peaks_resolved_between_steps(design, rig, current):
+    """Issue 14: the adaptive step's peaks are refined between steps on the steps' interpolant
+    (the 0 A drop's peak strut force is the bottom stop's force pulse, between steps of about a
+    millisecond): peak stroke, peak strut force and damper energy of the 1 s, 1538 J drop within
+    1e-5 of DOP853 at rtol 1e-12 (its peaks read at 200 kHz, good to about 5e-6 on the pulse).
+    Before the refinement the parabola through three steps left the pulse's peak 1.0e-4 low."""
+    r = simulate_drop(design, rig, impact_energy=1538.0, current=current)
+    ref, stats = simulate_drop_reference(
+        design,
+        rig,
+        impact_energy=1538.0,
+        current=current,
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-15,
+        sample_rate=2e5,
+    )
+    assert stats["status"] == 0
+    pairs = [
+        (r.summary["peak_stroke [m]"], ref["stroke [m]"].max()),
+        (r.summary["peak_strut_force [N]"], ref["strut_force [N]"].max()),
+        (r.summary["damper_dissipated [J]"], ref["damper_dissipated [J]"].iloc[-1]),
+    ]
+    for ours, theirs in pairs:
+        assert ours == pytest.approx(theirs, rel=1e-5)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    stroke=st.floats(-0.01, 0.19),
+    tire=st.floats(-0.01, 0.08),
+    vs=st.floats(-3.0, 3.0),
+    vu=st.floats(-3.0, 3.0),
+)
+def test_observed_energy_is_the_mechanical_energy(design, rig, stroke, tire, vs, vu):
+    """The trace's energies come from the forces the rates observed (gas work from the gas
+    pressure, tire energy from its elastic force) instead of recomputing the powers: the same
+    energies as :func:`mechanical_energy` to rounding (1e-9 J on energies of up to a few kJ)."""
+    from mrshock._jit import compile_kernel
+    from mrshock.droptest import dynamics as dy
+    from mrshock.droptest.prepare import prepare
+
+    run = prepare(design, rig)
+
+    def both(y, prm, k, tau, out):
+        rates = np.empty(dy.N_STATE)
+        obs = np.zeros(1, dy.OBSERVED_DTYPE)
+        dy.state_rates(y, 0.5, prm, k, tau, rates, obs[0])
+        a = dy.mechanical_energy(y[0], y[1], y[2], y[3], prm)
+        b = dy.observed_energy(y, obs[0], prm)
+        for j in range(5):
+            out[0, j] = a[j]
+            out[1, j] = b[j]
+
+    y = np.zeros(dy.N_STATE)
+    y[0], y[1], y[2], y[3], y[4] = stroke + tire, vs, tire, vu, 0.5
+    out = np.empty((2, 5))
+    compile_kernel(both)(y, run.prm, run.k, run.tau, out)
+    np.testing.assert_allclose(out[1], out[0], rtol=0, atol=1e-9)
+
+
+def test_batch_threads_equal_one_thread(design, rig):
+    """Issue 14: batch chunks run on threads (the kernels release the GIL); the table is the
+    same as on one thread, bit for bit, for the adaptive step and for RK4."""
+    kw = dict(sink_speed=[1.5, 2.5, 3.0, 2.0], current=[0.0, 0.5, 1.5, 1.0], duration=0.2)
+    for extra in ({}, {"time_step": 2e-4}):
+        one = simulate_drops(design, rig, **kw, **extra, workers=1)
+        two = simulate_drops(design, rig, **kw, **extra, workers=2, chunk=1)
+        assert np.array_equal(one.to_numpy(), two.to_numpy())

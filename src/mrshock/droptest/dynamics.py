@@ -88,6 +88,7 @@ OBSERVED_FIELDS = (
     ("gas_pressure", "Pa"),
     ("strut_force", "N"),
     ("tire_force", "N"),
+    ("tire_elastic_force", "N"),
     ("damping_force", "N"),
     ("pressure_drop", "Pa"),
     ("gas_force", "N"),
@@ -360,6 +361,7 @@ def state_rates(y, current_command, prm, k, tau_table, rates, obs):
     obs["gas_pressure"] = p_gauge
     obs["strut_force"] = f_strut
     obs["tire_force"] = f_t
+    obs["tire_elastic_force"] = f_t_el
     obs["damping_force"] = f_d
     obs["pressure_drop"] = dp
     obs["gas_force"] = f_gas
@@ -372,14 +374,8 @@ def state_rates(y, current_command, prm, k, tau_table, rates, obs):
 def mechanical_energy(xs, vs, xu, vu, prm):
     """(kinetic, potential of gravity and lift, gas, tire, stop) energies [J], zero at touchdown
     for gravity; stored energies from their unloaded states."""
-    s = xs - xu
-    kin = 0.5 * prm["sprung_mass"] * vs * vs + 0.5 * prm["unsprung_mass"] * vu * vu
-    pot = (
-        -prm["sprung_mass"] * prm["gravity"] * (1.0 - prm["lift_fraction"]) * xs
-        - prm["unsprung_mass"] * prm["gravity"] * xu
-    )
     gas = gas_energy_polytropic(
-        s,
+        xs - xu,
         prm["charge_pressure_absolute"],
         prm["gas_volume"],
         prm["polytropic_exponent"],
@@ -393,6 +389,39 @@ def mechanical_energy(xs, vs, xu, vu, prm):
             * xu ** (prm["tire_exponent"] + 1.0)
             / (prm["tire_exponent"] + 1.0)
         )
+    return energies_with(xs, vs, xu, vu, gas, tire, prm)
+
+
+@jitable
+def observed_energy(y, obs, prm):
+    """:func:`mechanical_energy` at state ``y`` from what :func:`state_rates` observed there
+    (``obs``), without recomputing the powers: the gas work (p V - p_0 V_0) / (n - 1) - p_atm A_2 s
+    of the polytropic from the gas pressure, the tire's k d^(p+1) / (p + 1) = F_el d / (p + 1)
+    from its elastic force."""
+    s = y[0] - y[2]
+    n = prm["polytropic_exponent"]
+    if abs(n - 1.0) < 1e-12:
+        return mechanical_energy(y[0], y[1], y[2], y[3], prm)
+    area = math.pi / 4.0 * prm["piston_outer_diameter"] * prm["piston_outer_diameter"]
+    p_atm = prm["atmospheric_pressure"]
+    v0 = prm["gas_volume"]
+    p_v = (obs["gas_pressure"] + p_atm) * (v0 - area * s)
+    gas = (p_v - prm["charge_pressure_absolute"] * v0) / (n - 1.0) - p_atm * area * s
+    tire = 0.0
+    if y[2] > 0.0:
+        tire = obs["tire_elastic_force"] * y[2] / (prm["tire_exponent"] + 1.0)
+    return energies_with(y[0], y[1], y[2], y[3], gas, tire, prm)
+
+
+@jitable
+def energies_with(xs, vs, xu, vu, gas, tire, prm):
+    """(kinetic, potential, gas, tire, stop) energies [J] given the gas and tire energies."""
+    s = xs - xu
+    kin = 0.5 * prm["sprung_mass"] * vs * vs + 0.5 * prm["unsprung_mass"] * vu * vu
+    pot = (
+        -prm["sprung_mass"] * prm["gravity"] * (1.0 - prm["lift_fraction"]) * xs
+        - prm["unsprung_mass"] * prm["gravity"] * xu
+    )
     stop = 0.0
     if s < 0.0:
         stop = 0.5 * prm["top_stop_stiffness"] * s * s
@@ -582,7 +611,18 @@ def observe(y, obs, prm, summary):
 @jitable
 def energy_residual(y, prm, e0):
     """(E_0 - mechanical energy - dissipated energies [J], the five mechanical energies) at y."""
-    en = mechanical_energy(y[0], y[1], y[2], y[3], prm)
+    return residual_of(y, mechanical_energy(y[0], y[1], y[2], y[3], prm), e0)
+
+
+@jitable
+def observed_residual(y, obs, prm, e0):
+    """:func:`energy_residual` at y from its :func:`state_rates` observations (:func:`observed_energy`)."""
+    return residual_of(y, observed_energy(y, obs, prm), e0)
+
+
+@jitable
+def residual_of(y, en, e0):
+    """(E_0 - the mechanical energies ``en`` - the dissipated energies of ``y`` [J], ``en``)."""
     residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
     return residual, en
 
@@ -683,7 +723,7 @@ def integrate_drop(
             break
         recording = n_rows > 0 and step % record_every == 0 and row < n_rows
         if recording or step % energy_every == 0:
-            residual, en = energy_residual(y, prm, e0)
+            residual, en = observed_residual(y, obs, prm, e0)
             if not math.isfinite(residual):
                 status = STATUS_NONFINITE
                 break
@@ -1008,7 +1048,7 @@ def integrate_adaptive(
             tr = row * sample_period
             hermite(y, stages[0], y_new, stages[6], h, (tr - t) / h, yi)
             state_rates(yi, cmd, prm, k, tau_table, fi, obs[0])
-            residual, en = energy_residual(yi, prm, e0)
+            residual, en = observed_residual(yi, obs[0], prm, e0)
             max_res = max(max_res, abs(residual))
             record_row(trace, row, tr, yi, cmd, prm, fi, obs[0], en, residual)
             row += 1
@@ -1038,7 +1078,7 @@ def integrate_adaptive(
         t = t_new
         steps += 1
         if steps % energy_every == 0:
-            residual, en = energy_residual(y, prm, e0)
+            residual, en = observed_residual(y, obs[i_now], prm, e0)
             if not math.isfinite(residual):
                 status = STATUS_NONFINITE
             max_res = max(max_res, abs(residual))

@@ -155,7 +155,7 @@ ADAPTIVE_RTOL = 1e-8
 
 
 #: Largest adaptive step [s].
-MAX_ADAPTIVE_STEP = 2e-3
+MAX_ADAPTIVE_STEP = 5e-3
 
 
 #: A step that fits a run this long [s] into :data:`MAX_STEPS` is sound: a longer run is refused
