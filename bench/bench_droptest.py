@@ -1,13 +1,17 @@
 """Benchmark of the drop simulator against scipy's solve_ivp on the same problem, same run.
 
-1. One 1.0 s drop (kang2021 design and rig, 1538 J, 0 A): the fixed-step RK4 numba kernel
-   (through simulate_drop by the built-in rig's name, trace at 5 kHz and DataFrame included,
-   and the kernel alone) against solve_ivp (LSODA, DOP853 and Radau) at equal accuracy: the
-   loosest rtol whose errors on peak stroke, peak strut force and damper energy (against DOP853
-   at rtol 1e-12) are no larger than ours.
+1. One 1.0 s drop (kang2021 design and rig, 1538 J, 0 A) by the built-in rig's name: the
+   adaptive Dormand-Prince numba kernel through simulate_drop (trace at 5 kHz and DataFrame
+   included), split into kernel steps, trace rows and Python (set-up and result), against
+   solve_ivp (LSODA, DOP853 and Radau) at matched accuracy: the loosest rtol whose errors on
+   peak stroke, peak strut force and damper energy (against DOP853 at rtol 1e-12, peaks read at
+   200 kHz) are no larger than ours.
 2. 10,000 drops with random sink speed (1-3.4 m/s), sprung mass (180-280 kg) and current
-   (0-1.5 A), 1.0 s each, through simulate_drops (forked workers on every core), against
-   solve_ivp at equal accuracy on a sample of the same drops, extrapolated per drop.
+   (0-1.5 A), 1.0 s each, through simulate_drops on 1 and on 2 threads (same run), against
+   solve_ivp DOP853 at matched accuracy on a sample of the same drops, extrapolated per drop.
+
+The machine is shared: the load average (/proc/loadavg) is printed before and after; read the
+ratios, which are measured side by side in the same run.
 
 Run: ``.venv/bin/python bench/bench_droptest.py`` (prints absolute times and ratios).
 """
@@ -60,7 +64,7 @@ PEAK_SAMPLE_RATE = 2e5
 
 def equal_accuracy_ivp(design, rig, target_error, truth, method, **start):
     """Loosest rtol with an error <= target; returns (rtol, seconds, error)."""
-    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 1e-8, 1e-9, 1e-10):
+    for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9):
 
         def run(rtol=rtol, rate=5000.0):
             return simulate_drop_reference(
@@ -75,22 +79,58 @@ def equal_accuracy_ivp(design, rig, target_error, truth, method, **start):
     return None, float("nan"), float("nan")
 
 
+def kernel_alone(design, rig, sink_speed):
+    """The adaptive kernel's call for one 1.0 s drop at 0 A without trace rows (its steps only)."""
+    from mrshock._jit import compile_kernel
+    from mrshock.droptest import dynamics as dy
+    from mrshock.droptest import prepare as pp
+
+    run = pp.prepare(design, rig)
+    y0 = pp.initial_state(run.top_out, sink_speed, 0.0)
+    kernel = compile_kernel(dy.run_adaptive)
+    trace = np.empty(0, dy.TRACE_DTYPE)
+
+    def call():
+        summary = np.zeros(1, dy.SUMMARY_DTYPE)[0]
+        kernel(
+            y0,
+            1.0,
+            pp.ADAPTIVE_RTOL,
+            run.stable_step,
+            pp.MAX_ADAPTIVE_STEP,
+            pp.MAX_STEPS,
+            1.0,
+            run.prm,
+            run.k,
+            run.tau,
+            0.0,
+            trace,
+            summary,
+        )
+
+    return call
+
+
+def load():
+    with open("/proc/loadavg") as f:
+        return " ".join(f.read().split()[:3])
+
+
 def main():
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # loose-rtol solve_ivp probes
     design = mrshock.designs.kang2021()
     rig = load_rig("kang2021")
     start = {"impact_energy": 1538.0, "current": 0.0, "duration": 1.0}
-    print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}")
+    print(f"machine: {os.cpu_count()} cores, load average (1, 5, 15 min) {load()}")
 
     # --- one drop -------------------------------------------------------------------------------
     simulate_drop(design, rig, **start)  # compile / load the kernels
     simulate_drop_reference(design, rig, **start, rtol=1e-6)
-    t_api, res = best(lambda: simulate_drop(design, "kang2021", **start), 20)
-    simulate_drops(design, rig, impact_energy=[1538.0], current=[0.0], workers=1)
-    t_kernel, table = best(
-        lambda: simulate_drops(design, rig, impact_energy=[1538.0] * 20, current=0.0, workers=1), 3
-    )
-    t_kernel /= 20
+    t_api, res = best(lambda: simulate_drop(design, "kang2021", **start), 30)
+    # one trace row only (1 Hz, t = 0 and 1 s): the kernel's steps and the Python around them
+    t_rowless, _ = best(lambda: simulate_drop(design, "kang2021", **start, sample_rate=1.0), 30)
+    t_kernel, _ = best(kernel_alone(design, rig, res.conditions["sink_speed"]), 30)
+    table = simulate_drops(design, rig, impact_energy=[1538.0], current=[0.0], workers=1)
     truth_df, _ = simulate_drop_reference(
         design, rig, **start, method="DOP853", rtol=1e-12, atol=1e-15, sample_rate=PEAK_SAMPLE_RATE
     )
@@ -103,9 +143,11 @@ def main():
         f"DataFrame): {t_api * 1e3:.2f} ms, max rel. error {err_api:.1e}"
     )
     print(
-        f"  batch kernel per drop (dt {table['time_step [s]'].iloc[0] * 1e6:.0f} us, no trace):"
-        f" {t_kernel * 1e3:.2f} ms, max rel. error {err_batch:.1e}"
+        f"    of which: kernel steps {t_kernel * 1e3:.2f} ms, 5001 trace rows "
+        f"{(t_api - t_rowless) * 1e3:.2f} ms, Python set-up and result "
+        f"{(t_rowless - t_kernel) * 1e3:.2f} ms"
     )
+    print(f"  the same drop in a batch: max rel. error {err_batch:.1e}")
     ivp = {}
     for method in ("LSODA", "DOP853", "Radau"):
         rtol, seconds, err = equal_accuracy_ivp(
@@ -124,25 +166,10 @@ def main():
     speeds = rng.uniform(1.0, 3.4, n)
     masses = rng.uniform(180.0, 280.0, n)
     currents = rng.uniform(0.0, 1.5, n)
-    t_batch, big = best(
-        lambda: simulate_drops(
-            design, rig, sink_speed=speeds, current=currents, sprung_mass=masses, duration=1.0
-        ),
-        1,
-    )
-    sub = 1000
-    t_serial, _ = best(
-        lambda: simulate_drops(
-            design,
-            rig,
-            sink_speed=speeds[:sub],
-            current=currents[:sub],
-            sprung_mass=masses[:sub],
-            duration=1.0,
-            workers=1,
-        ),
-        1,
-    )
+    batch = {"sink_speed": speeds, "current": currents, "sprung_mass": masses, "duration": 1.0}
+    t_serial, big = best(lambda: simulate_drops(design, rig, **batch, workers=1), 1)
+    t_batch, big2 = best(lambda: simulate_drops(design, rig, **batch, workers=2), 1)
+    assert big.equals(big2)
     sample = rng.choice(n, 6, replace=False)
     ivp_times, ivp_errors, our_errors = [], [], []
     for j in sample:
@@ -166,12 +193,11 @@ def main():
         ivp_times.append(seconds)
         ivp_errors.append(err)
     per_drop_ivp = float(np.mean(ivp_times))
-    print(f"\n{n} drops (random sink speed, sprung mass, current; 1.0 s each)")
+    print(f"\n{n} drops (random sink speed, sprung mass, current; 1.0 s each), load {load()}")
     print(
-        f"  simulate_drops, {os.cpu_count()} workers: {t_batch:.1f} s "
-        f"({t_batch / n * 1e3:.2f} ms per drop); 1 worker on {sub} drops: "
-        f"{t_serial / sub * 1e3:.2f} ms per drop -> parallel speed-up "
-        f"{t_serial / sub / (t_batch / n):.2f}x"
+        f"  simulate_drops, 2 threads: {t_batch:.1f} s ({t_batch / n * 1e3:.2f} ms per drop); "
+        f"1 thread: {t_serial:.1f} s ({t_serial / n * 1e3:.2f} ms per drop) -> parallel "
+        f"speed-up {t_serial / t_batch:.2f}x"
     )
     print(
         f"  our max rel. error on {len(sample)} sampled drops: {max(our_errors):.1e}; energy "
@@ -180,13 +206,14 @@ def main():
     print(
         f"  solve_ivp DOP853 at equal accuracy: {per_drop_ivp * 1e3:.0f} ms per drop -> "
         f"{per_drop_ivp * n:.0f} s for {n} -> ratio {per_drop_ivp * n / t_batch:.0f}x "
-        f"(per drop, one core each: {per_drop_ivp / (t_serial / sub):.0f}x)"
+        f"(per drop, one core each: {per_drop_ivp / (t_serial / n):.0f}x)"
     )
     print(
         f"\naims (issue 14): one drop by rig name <= 1.5 ms: "
         f"{'met' if t_api <= 1.5e-3 else 'NOT met'} ({t_api * 1e3:.2f} ms); "
         f">= 25x LSODA: {ivp['LSODA'] / t_api:.0f}x, >= 50x DOP853: {ivp['DOP853'] / t_api:.0f}x; "
-        f"{n} drops <= 5 s: {'met' if t_batch <= 5 else 'NOT met'} ({t_batch:.1f} s)"
+        f"{n} drops <= 5 s: {'met' if t_batch <= 5 else 'NOT met'} ({t_batch:.1f} s); "
+        f"load average now {load()}"
     )
 
 

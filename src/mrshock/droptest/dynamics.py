@@ -281,8 +281,12 @@ def end_stop_force(
 
 @jitable
 def smoothed_sign(x, scale):
-    """tanh(x / scale), or sgn(x) for scale = 0: the regularised Bingham / Coulomb jump."""
+    """tanh(x / scale), or sgn(x) for scale = 0: the regularised Bingham / Coulomb jump.
+    Beyond |x| = 20 scale tanh is +-1 in double precision (1 - tanh(20) = 8.5e-18 < 2^-53), so
+    it is not evaluated there."""
     if scale > 0.0:
+        if abs(x) > 20.0 * scale:
+            return 1.0 if x > 0.0 else -1.0
         return math.tanh(x / scale)
     if x > 0.0:
         return 1.0
@@ -955,6 +959,43 @@ def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, s
 
 
 @jitable
+def step_rows(
+    trace,
+    row,
+    sample_period,
+    t,
+    h,
+    t_new,
+    y,
+    f0,
+    y1,
+    f1,
+    cmd,
+    prm,
+    k,
+    tau_table,
+    e0,
+    yi,
+    fi,
+    obs,
+    max_res,
+):
+    """Write the trace rows that fall in the step from (t, ``y``, ``f0``) to (t_new, ``y1``,
+    ``f1``): the cubic Hermite interpolant of the step, the forces and energies evaluated at the
+    interpolated state. Returns (the next row, the largest |energy residual| so far)."""
+    n_rows = trace.shape[0]
+    while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
+        tr = row * sample_period
+        hermite(y, f0, y1, f1, h, (tr - t) / h, yi)
+        state_rates(yi, cmd, prm, k, tau_table, fi, obs)
+        residual, en = observed_residual(yi, obs, prm, e0)
+        max_res = max(max_res, abs(residual))
+        record_row(trace, row, tr, yi, cmd, prm, fi, obs, en, residual)
+        row += 1
+    return row, max_res
+
+
+@jitable
 def integrate_adaptive(
     y0,
     duration,
@@ -1044,14 +1085,28 @@ def integrate_adaptive(
                 status = STATUS_GAS_COLLAPSE if err == np.inf else STATUS_NONFINITE
             continue
         t_new = t + h if duration - t - h > 1e-12 * duration else duration
-        while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
-            tr = row * sample_period
-            hermite(y, stages[0], y_new, stages[6], h, (tr - t) / h, yi)
-            state_rates(yi, cmd, prm, k, tau_table, fi, obs[0])
-            residual, en = observed_residual(yi, obs[0], prm, e0)
-            max_res = max(max_res, abs(residual))
-            record_row(trace, row, tr, yi, cmd, prm, fi, obs[0], en, residual)
-            row += 1
+        if row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
+            row, max_res = step_rows(
+                trace,
+                row,
+                sample_period,
+                t,
+                h,
+                t_new,
+                y,
+                stages[0],
+                y_new,
+                stages[6],
+                cmd,
+                prm,
+                k,
+                tau_table,
+                e0,
+                yi,
+                fi,
+                obs[0],
+                max_res,
+            )
         first_open = summary["first_compression_done"] == 0.0
         status = observe(y_new, obs[i_new], prm, summary)
         steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])

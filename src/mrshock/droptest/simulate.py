@@ -10,6 +10,7 @@ this module used to hold are importable from here still.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -163,8 +164,8 @@ def simulate_drop(
             )
         )[0]
     )
-    duration = float(finite_array(duration, "duration"))
-    sample_rate = float(finite_array(sample_rate, "sample_rate"))
+    duration = _finite_float(duration, "duration")
+    sample_rate = _finite_float(sample_rate, "sample_rate")
     if duration <= 0:
         raise InputError("duration", duration, "a time > 0 s")
     if sample_rate <= 0:
@@ -238,10 +239,9 @@ def simulate_drop(
         raise residual_error(
             f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
         )
-    # plain object labels: pandas' arrow-backed string inference costs ~1 ms per frame here
     df = pd.DataFrame(
         trace[:rows].view(np.float64).reshape(rows, dy.N_TRACE),
-        columns=pd.Index(TRACE_HEADERS, dtype=object),
+        columns=_trace_index(),
         copy=False,
     )
     cond = {
@@ -253,6 +253,24 @@ def simulate_drop(
         "time_step": dt,
     }
     return DropResult(trace=df, summary=summary, design=design, rig=rig, conditions=cond)
+
+
+def _finite_float(value, name):
+    """A finite float from a number (fast path) or anything :func:`finite_array` takes (and
+    judges)."""
+    if type(value) is float and math.isfinite(value):
+        return value
+    return float(finite_array(value, name))
+
+
+@functools.cache
+def _trace_index():
+    """The trace DataFrame's column index, built once (pandas indexes are immutable, so frames
+    may share one); plain object labels: pandas' arrow-backed string inference costs ~1 ms per
+    frame here."""
+    import pandas as pd
+
+    return pd.Index(TRACE_HEADERS, dtype=object)
 
 
 def far23_drop_test(design, rig, wing_loading, limit_load_factor, reserve=False, **kwargs):
