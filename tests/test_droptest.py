@@ -203,13 +203,17 @@ def test_agrees_with_solve_ivp(design, rig, current):
         atol=1e-12,
     )
     assert stats["status"] == 0
-    pairs = [
+    for ours, theirs in _against_reference(r, ref):
+        assert ours == pytest.approx(theirs, rel=5e-3)
+
+
+def _against_reference(r, ref):
+    """(ours, reference) pairs of peak stroke, peak strut force and damper energy."""
+    return [
         (r.summary["peak_stroke [m]"], ref["stroke [m]"].max()),
         (r.summary["peak_strut_force [N]"], ref["strut_force [N]"].max()),
         (r.summary["damper_dissipated [J]"], ref["damper_dissipated [J]"].iloc[-1]),
     ]
-    for ours, theirs in pairs:
-        assert ours == pytest.approx(theirs, rel=5e-3)
 
 
 # --- closed forms ---------------------------------------------------------------------------------
@@ -987,12 +991,7 @@ def test_adaptive_peaks_resolved_between_steps(design, rig, current):
         sample_rate=2e5,
     )
     assert stats["status"] == 0
-    pairs = [
-        (r.summary["peak_stroke [m]"], ref["stroke [m]"].max()),
-        (r.summary["peak_strut_force [N]"], ref["strut_force [N]"].max()),
-        (r.summary["damper_dissipated [J]"], ref["damper_dissipated [J]"].iloc[-1]),
-    ]
-    for ours, theirs in pairs:
+    for ours, theirs in _against_reference(r, ref):
         assert ours == pytest.approx(theirs, rel=1e-5)
 
 
