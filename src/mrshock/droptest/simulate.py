@@ -140,7 +140,7 @@ def simulate_drop(
         ("impact_energy", impact_energy),
         ("current", current),
     ):
-        if value is not None and np.size(value) != 1:
+        if value is not None and type(value) is not float and np.size(value) != 1:
             raise InputError(
                 name,
                 value,
@@ -187,8 +187,9 @@ def simulate_drop(
         )
     )
     kind, cparams, t_tab, i_tab = ctrl.encode(rig, design, v0)
-    i0 = float(
-        np.clip(cparams[0] if kind != 1 else i_tab[0], prm["current_min"], prm["current_max"])
+    i0 = min(
+        max(float(cparams[0] if kind != 1 else i_tab[0]), float(prm["current_min"])),
+        float(prm["current_max"]),
     )
     y0 = initial_state(run.top_out, v0, i0)
     sv = np.zeros(1, dy.SUMMARY_DTYPE)[0]
