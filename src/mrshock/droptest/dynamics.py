@@ -1,4 +1,5 @@
-"""Equations of motion of the two-mass drop rig and their fixed-step integrator (numba).
+"""Equations of motion of the two-mass drop rig and their integrators (numba): fixed-step RK4 and
+adaptive Dormand-Prince RK5(4).
 
 Coordinates (all SI): x_s, x_u are the sprung and unsprung displacements from the moment of
 touchdown, **downward positive**; v_s, v_u their velocities. Stroke s = x_s - x_u (compression
@@ -27,7 +28,7 @@ F_strut = F_d + F_gas + F_f + F_stop (positive: pushing the masses apart):
 F_tire = k d^p + c_t d_dot for d > 0 (never negative), 0 off the ground.
 
 Dissipated energies (damper, friction, tire damping, stop damping) are integrated as extra states
-with the same RK4 step, so the energy balance closes to the integrator's accuracy.
+with the same step, so the energy balance closes to the integrator's accuracy.
 
 The current is a state with a first-order coil lag, dI/dt = (I_cmd - I) / T (T = 0: I = I_cmd).
 Controllers compute I_cmd once per step (zero-order hold at the step rate).
