@@ -101,3 +101,13 @@ def test_a_field_outside_the_curve_is_not_extrapolated(kang):
     with pytest.raises(mrshock.errors.RangeError):
         mrshock.pressure_drop(d, 0.5, 1.5)
     assert math.isfinite(mrshock.pressure_drop(d, 0.5, 0.1))
+
+
+def test_the_drop_simulator_refuses_a_viscosity_curve(kang):
+    """Its kernel holds one mu: a design with a curve is refused naming the table, not simulated
+    with the fluid's constant mu in silence."""
+    from mrshock.droptest import simulate_drop
+    from mrshock.errors import InputError
+
+    with pytest.raises(InputError, match=r"^fluid\.plastic_viscosity_curve: "):
+        simulate_drop(_with_curve(kang), "kang2021", current=1.0, duration=0.05)

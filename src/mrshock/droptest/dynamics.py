@@ -1,4 +1,5 @@
-"""Equations of motion of the two-mass drop rig and their fixed-step integrator (numba).
+"""Equations of motion of the two-mass drop rig and their integrators (numba): fixed-step RK4 and
+adaptive Dormand-Prince RK5(4).
 
 Coordinates (all SI): x_s, x_u are the sprung and unsprung displacements from the moment of
 touchdown, **downward positive**; v_s, v_u their velocities. Stroke s = x_s - x_u (compression
@@ -27,7 +28,7 @@ F_strut = F_d + F_gas + F_f + F_stop (positive: pushing the masses apart):
 F_tire = k d^p + c_t d_dot for d > 0 (never negative), 0 off the ground.
 
 Dissipated energies (damper, friction, tire damping, stop damping) are integrated as extra states
-with the same RK4 step, so the energy balance closes to the integrator's accuracy.
+with the same step, so the energy balance closes to the integrator's accuracy.
 
 The current is a state with a first-order coil lag, dI/dt = (I_cmd - I) / T (T = 0: I = I_cmd).
 Controllers compute I_cmd once per step (zero-order hold at the step rate).
@@ -80,8 +81,22 @@ CTRL_CONSTANT, CTRL_SCHEDULE, CTRL_SKYHOOK, CTRL_PLATEAU = range(4)
 # State layout: positions, velocities, current, dissipated energies.
 N_STATE = 9
 
-# Values :func:`state_rates` returns: the state's rates, then the observed forces and pressures.
-N_RATES = 17
+#: What :func:`state_rates` observes at a state beside its rates (the state's rates go to a
+#: float vector laid out as the state): one record (numpy structured scalar, a numba Record in
+#: the kernel) with these fields: name, unit.
+OBSERVED_FIELDS = (
+    ("stroke_velocity", "m/s"),
+    ("gas_pressure", "Pa"),
+    ("strut_force", "N"),
+    ("tire_force", "N"),
+    ("tire_elastic_force", "N"),
+    ("damping_force", "N"),
+    ("pressure_drop", "Pa"),
+    ("gas_force", "N"),
+    ("friction_force", "N"),
+    ("stop_force", "N"),
+)
+OBSERVED_DTYPE = np.dtype([(name, np.float64) for name, _ in OBSERVED_FIELDS])
 
 #: The trace: one record per row (numpy structured array) with these fields: name, unit.
 #: Written by :func:`record_row`; the DataFrame headers are ``"name [unit]"``.
@@ -267,8 +282,12 @@ def end_stop_force(
 
 @jitable
 def smoothed_sign(x, scale):
-    """tanh(x / scale), or sgn(x) for scale = 0: the regularised Bingham / Coulomb jump."""
+    """tanh(x / scale), or sgn(x) for scale = 0: the regularised Bingham / Coulomb jump.
+    Beyond |x| = 20 scale tanh is +-1 in double precision (1 - tanh(20) = 8.5e-18 < 2^-53), so
+    it is not evaluated there."""
     if scale > 0.0:
+        if abs(x) > 20.0 * scale:
+            return 1.0 if x > 0.0 else -1.0
         return math.tanh(x / scale)
     if x > 0.0:
         return 1.0
@@ -315,13 +334,16 @@ def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
 
 
 @jitable
-def state_rates(xs, vs, xu, vu, cur, current_command, prm, k, tau_table):
-    """Time derivatives of the state (x_s, v_s, x_u, v_u, I, E_d, E_f, E_t, E_stop), then for the
-    observers at the state: gauge gas pressure, strut, tire and damping force, P1 - P2, gas,
-    friction and stop force."""
+def state_rates(y, current_command, prm, k, tau_table, rates, obs):
+    """Time derivatives of the state y = (x_s, v_s, x_u, v_u, I, E_d, E_f, E_t, E_stop) into the
+    vector ``rates`` (same layout), and what the observers need at the state into the record
+    ``obs`` (:data:`OBSERVED_DTYPE`: stroke velocity, gauge gas pressure, strut, tire and damping
+    force, P1 - P2, gas, friction and stop force). Returns the gauge gas pressure [Pa] (below
+    -p_atm: the gas volume collapsed)."""
+    xs, vs, xu, vu, cur = y[0], y[1], y[2], y[3], y[4]
     s = xs - xu
     sd = vs - vu
-    f_d, _dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces(s, sd, cur, prm, k, tau_table)
+    f_d, dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces(s, sd, cur, prm, k, tau_table)
     f_t, f_t_el = tire_force_power_law(
         xu, vu, prm["tire_stiffness"], prm["tire_exponent"], prm["tire_damping"]
     )
@@ -331,39 +353,34 @@ def state_rates(xs, vs, xu, vu, cur, current_command, prm, k, tau_table):
     di = 0.0
     if prm["coil_time_constant"] > 0.0:
         di = (current_command - cur) / prm["coil_time_constant"]
-    return (
-        vs,
-        a_s,
-        vu,
-        a_u,
-        di,
-        f_d * sd,
-        f_f * sd,
-        (f_t - f_t_el) * vu,
-        (f_stop - f_stop_el) * sd,
-        p_gauge,
-        f_strut,
-        f_t,
-        f_d,
-        _dp,
-        f_gas,
-        f_f,
-        f_stop,
-    )
+    rates[0] = vs
+    rates[1] = a_s
+    rates[2] = vu
+    rates[3] = a_u
+    rates[4] = di
+    rates[5] = f_d * sd
+    rates[6] = f_f * sd
+    rates[7] = (f_t - f_t_el) * vu
+    rates[8] = (f_stop - f_stop_el) * sd
+    obs["stroke_velocity"] = sd
+    obs["gas_pressure"] = p_gauge
+    obs["strut_force"] = f_strut
+    obs["tire_force"] = f_t
+    obs["tire_elastic_force"] = f_t_el
+    obs["damping_force"] = f_d
+    obs["pressure_drop"] = dp
+    obs["gas_force"] = f_gas
+    obs["friction_force"] = f_f
+    obs["stop_force"] = f_stop
+    return p_gauge
 
 
 @jitable
 def mechanical_energy(xs, vs, xu, vu, prm):
     """(kinetic, potential of gravity and lift, gas, tire, stop) energies [J], zero at touchdown
     for gravity; stored energies from their unloaded states."""
-    s = xs - xu
-    kin = 0.5 * prm["sprung_mass"] * vs * vs + 0.5 * prm["unsprung_mass"] * vu * vu
-    pot = (
-        -prm["sprung_mass"] * prm["gravity"] * (1.0 - prm["lift_fraction"]) * xs
-        - prm["unsprung_mass"] * prm["gravity"] * xu
-    )
     gas = gas_energy_polytropic(
-        s,
+        xs - xu,
         prm["charge_pressure_absolute"],
         prm["gas_volume"],
         prm["polytropic_exponent"],
@@ -377,6 +394,39 @@ def mechanical_energy(xs, vs, xu, vu, prm):
             * xu ** (prm["tire_exponent"] + 1.0)
             / (prm["tire_exponent"] + 1.0)
         )
+    return energies_with(xs, vs, xu, vu, gas, tire, prm)
+
+
+@jitable
+def observed_energy(y, obs, prm):
+    """:func:`mechanical_energy` at state ``y`` from what :func:`state_rates` observed there
+    (``obs``), without recomputing the powers: the gas work (p V - p_0 V_0) / (n - 1) - p_atm A_2 s
+    of the polytropic from the gas pressure, the tire's k d^(p+1) / (p + 1) = F_el d / (p + 1)
+    from its elastic force."""
+    s = y[0] - y[2]
+    n = prm["polytropic_exponent"]
+    if abs(n - 1.0) < 1e-12:
+        return mechanical_energy(y[0], y[1], y[2], y[3], prm)
+    area = math.pi / 4.0 * prm["piston_outer_diameter"] * prm["piston_outer_diameter"]
+    p_atm = prm["atmospheric_pressure"]
+    v0 = prm["gas_volume"]
+    p_v = (obs["gas_pressure"] + p_atm) * (v0 - area * s)
+    gas = (p_v - prm["charge_pressure_absolute"] * v0) / (n - 1.0) - p_atm * area * s
+    tire = 0.0
+    if y[2] > 0.0:
+        tire = obs["tire_elastic_force"] * y[2] / (prm["tire_exponent"] + 1.0)
+    return energies_with(y[0], y[1], y[2], y[3], gas, tire, prm)
+
+
+@jitable
+def energies_with(xs, vs, xu, vu, gas, tire, prm):
+    """(kinetic, potential, gas, tire, stop) energies [J] given the gas and tire energies."""
+    s = xs - xu
+    kin = 0.5 * prm["sprung_mass"] * vs * vs + 0.5 * prm["unsprung_mass"] * vu * vu
+    pot = (
+        -prm["sprung_mass"] * prm["gravity"] * (1.0 - prm["lift_fraction"]) * xs
+        - prm["unsprung_mass"] * prm["gravity"] * xu
+    )
     stop = 0.0
     if s < 0.0:
         stop = 0.5 * prm["top_stop_stiffness"] * s * s
@@ -438,12 +488,12 @@ def current_command(kind, cparams, t_table, i_table, t, xs, vs, xu, vu, prm, k, 
 
 
 @jitable
-def record_row(out, row, t, y, cmd, prm, r, energies, residual):
+def record_row(out, row, t, y, cmd, prm, rates, obs, energies, residual):
     """Write row ``row`` of the trace ``out`` (:data:`TRACE_DTYPE`) from the state ``y``, its
-    :func:`state_rates` ``r`` and :func:`mechanical_energy` ``energies``."""
+    :func:`state_rates` ``rates`` and ``obs`` and :func:`mechanical_energy` ``energies``."""
     xs, vs, xu, vu = y[0], y[1], y[2], y[3]
     kin, pot, gas, tire, stop = energies
-    p_gauge, dp = r[9], r[13]
+    p_gauge, dp = obs["gas_pressure"], obs["pressure_drop"]
     rec = out[row]
     rec["time"] = t
     rec["sprung_displacement"] = xs
@@ -452,15 +502,15 @@ def record_row(out, row, t, y, cmd, prm, r, energies, residual):
     rec["sprung_velocity"] = vs
     rec["unsprung_velocity"] = vu
     rec["stroke_velocity"] = vs - vu
-    rec["sprung_acceleration"] = r[1]
-    rec["unsprung_acceleration"] = r[3]
+    rec["sprung_acceleration"] = rates[1]
+    rec["unsprung_acceleration"] = rates[3]
     rec["tire_deflection"] = xu if xu > 0.0 else 0.0
-    rec["strut_force"] = r[10]
-    rec["damping_force"] = r[12]
-    rec["gas_force"] = r[14]
-    rec["friction_force"] = r[15]
-    rec["stop_force"] = r[16]
-    rec["tire_force"] = r[11]
+    rec["strut_force"] = obs["strut_force"]
+    rec["damping_force"] = obs["damping_force"]
+    rec["gas_force"] = obs["gas_force"]
+    rec["friction_force"] = obs["friction_force"]
+    rec["stop_force"] = obs["stop_force"]
+    rec["tire_force"] = obs["tire_force"]
     rec["pressure_drop"] = dp
     rec["p2"] = p_gauge
     rec["p1"] = p_gauge + dp
@@ -480,34 +530,19 @@ def record_row(out, row, t, y, cmd, prm, r, energies, residual):
 
 
 @jitable
-def stage_rates(y, a, rates, cmd, prm, k, tau_table):
-    """:func:`state_rates` at the Runge-Kutta stage state y + a * rates (first five states)."""
-    return state_rates(
-        y[0] + a * rates[0],
-        y[1] + a * rates[1],
-        y[2] + a * rates[2],
-        y[3] + a * rates[3],
-        y[4] + a * rates[4],
-        cmd,
-        prm,
-        k,
-        tau_table,
-    )
-
-
-@jitable
-def rk4_step(y, dt, cmd, prm, k, tau_table, k1, out):
+def rk4_step(y, dt, cmd, prm, k, tau_table, k1, out, ks, ys, obs):
     """One classical RK4 step of the state ``y`` with the current command held, ``k1`` the rates
-    at ``y``; result in ``out``. Returns True if the gas volume collapses at a stage."""
-    h = 0.5 * dt
-    k2 = stage_rates(y, h, k1, cmd, prm, k, tau_table)
-    k3 = stage_rates(y, h, k2, cmd, prm, k, tau_table)
-    k4 = stage_rates(y, dt, k3, cmd, prm, k, tau_table)
+    at ``y``; result in ``out`` (``ks``: 3 x N_STATE, ``ys``, ``obs``: scratch). Returns True if
+    the gas volume collapses at a stage."""
     limit = -prm["atmospheric_pressure"]
-    if k2[9] < limit or k3[9] < limit or k4[9] < limit:
-        return True
+    for i in range(3):
+        a = dt if i == 2 else 0.5 * dt
+        for j in range(N_STATE):
+            ys[j] = y[j] + a * (k1[j] if i == 0 else ks[i - 1, j])
+        if state_rates(ys, cmd, prm, k, tau_table, ks[i], obs) < limit:
+            return True
     for j in range(N_STATE):
-        out[j] = y[j] + dt / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+        out[j] = y[j] + dt / 6.0 * (k1[j] + 2.0 * ks[0, j] + 2.0 * ks[1, j] + ks[2, j])
     return False
 
 
@@ -536,15 +571,16 @@ def observe_start(y, prm, summary):
 
 
 @jitable
-def observe(y, r, prm, summary):
+def observe(y, obs, prm, summary):
     """Update the running peaks and the first-compression works of the summary at state ``y``
-    with its :func:`state_rates` ``r``. Returns a status code (non-finite or collapsed gas)."""
-    if r[9] < -prm["atmospheric_pressure"]:
+    with its :func:`state_rates` observations ``obs``. Returns a status code (non-finite or
+    collapsed gas)."""
+    if obs["gas_pressure"] < -prm["atmospheric_pressure"]:
         return STATUS_GAS_COLLAPSE
     xs, vs, xu = y[0], y[1], y[2]
     s = xs - xu
     sd = vs - y[3]
-    f_strut, f_t = r[10], r[11]
+    f_strut, f_t = obs["strut_force"], obs["tire_force"]
     if not (math.isfinite(f_strut) and math.isfinite(vs) and math.isfinite(sd)):
         return STATUS_NONFINITE
     summary["peak_stroke"] = max(summary["peak_stroke"], s)
@@ -552,8 +588,8 @@ def observe(y, r, prm, summary):
     summary["least_stroke_velocity"] = min(summary["least_stroke_velocity"], sd)
     summary["peak_strut_force"] = max(summary["peak_strut_force"], f_strut)
     summary["peak_tire_force"] = max(summary["peak_tire_force"], f_t)
-    summary["peak_damping_force"] = max(summary["peak_damping_force"], r[12])
-    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], r[13])
+    summary["peak_damping_force"] = max(summary["peak_damping_force"], obs["damping_force"])
+    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], obs["pressure_drop"])
     summary["peak_tire_deflection"] = max(summary["peak_tire_deflection"], xu)
     summary["peak_sprung_displacement"] = max(summary["peak_sprung_displacement"], xs)
     summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], f_strut)
@@ -580,7 +616,18 @@ def observe(y, r, prm, summary):
 @jitable
 def energy_residual(y, prm, e0):
     """(E_0 - mechanical energy - dissipated energies [J], the five mechanical energies) at y."""
-    en = mechanical_energy(y[0], y[1], y[2], y[3], prm)
+    return residual_of(y, mechanical_energy(y[0], y[1], y[2], y[3], prm), e0)
+
+
+@jitable
+def observed_residual(y, obs, prm, e0):
+    """:func:`energy_residual` at y from its :func:`state_rates` observations (:func:`observed_energy`)."""
+    return residual_of(y, observed_energy(y, obs, prm), e0)
+
+
+@jitable
+def residual_of(y, en, e0):
+    """(E_0 - the mechanical energies ``en`` - the dissipated energies of ``y`` [J], ``en``)."""
     residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
     return residual, en
 
@@ -651,6 +698,11 @@ def integrate_drop(
     y = np.empty(N_STATE)
     y_new = np.empty(N_STATE)
     y_sub = np.empty(N_STATE)
+    k1 = np.empty(N_STATE)
+    ks = np.empty((3, N_STATE))
+    ys = np.empty(N_STATE)
+    obs_all = np.zeros(2, OBSERVED_DTYPE)
+    obs, obs_stage = obs_all[0], obs_all[1]
     for j in range(N_STATE):
         y[j] = y0[j]
     e0 = observe_start(y, prm, summary)
@@ -669,24 +721,24 @@ def integrate_drop(
             )
         if prm["coil_time_constant"] <= 0.0:
             y[4] = cmd
-        k1 = state_rates(y[0], y[1], y[2], y[3], y[4], cmd, prm, k, tau_table)
+        state_rates(y, cmd, prm, k, tau_table, k1, obs)
         # Observe the state at t (peaks, energy balance, trace row).
-        status = observe(y, k1, prm, summary)
+        status = observe(y, obs, prm, summary)
         if status != STATUS_OK:
             break
         recording = n_rows > 0 and step % record_every == 0 and row < n_rows
         if recording or step % energy_every == 0:
-            residual, en = energy_residual(y, prm, e0)
+            residual, en = observed_residual(y, obs, prm, e0)
             if not math.isfinite(residual):
                 status = STATUS_NONFINITE
                 break
             max_res = max(max_res, abs(residual))
             if recording:
-                record_row(trace, row, t, y, cmd, prm, k1, en, residual)
+                record_row(trace, row, t, y, cmd, prm, k1, obs, en, residual)
                 row += 1
         if step == n_steps:
             break
-        if rk4_step(y, dt, cmd, prm, k, tau_table, k1, y_new):
+        if rk4_step(y, dt, cmd, prm, k, tau_table, k1, y_new, ks, ys, obs_stage):
             status = STATUS_GAS_COLLAPSE
             break
         if crosses_contact(y, y_new, prm["stroke_limit"]):
@@ -694,10 +746,8 @@ def integrate_drop(
             for j in range(N_STATE):
                 y_sub[j] = y[j]
             for _ in range(CONTACT_SUBSTEPS):
-                ks = state_rates(
-                    y_sub[0], y_sub[1], y_sub[2], y_sub[3], y_sub[4], cmd, prm, k, tau_table
-                )
-                if rk4_step(y_sub, h, cmd, prm, k, tau_table, ks, y_new):
+                state_rates(y_sub, cmd, prm, k, tau_table, k1, obs_stage)
+                if rk4_step(y_sub, h, cmd, prm, k, tau_table, k1, y_new, ks, ys, obs_stage):
                     status = STATUS_GAS_COLLAPSE
                     break
                 for j in range(N_STATE):
@@ -742,21 +792,11 @@ MIN_ADAPTIVE_STEP = 1e-10
 
 
 @jitable
-def rates_row(ys, cmd, prm, k, tau_table, out):
-    """:func:`state_rates` of the state ``ys`` into ``out`` (the nine rates, then the observed
-    forces and pressures); returns the gauge gas pressure [Pa] (below -p_atm: the gas collapsed)."""
-    r = state_rates(ys[0], ys[1], ys[2], ys[3], ys[4], cmd, prm, k, tau_table)
-    for j in range(N_RATES):
-        out[j] = r[j]
-    return r[9]
-
-
-@jitable
-def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol):
+def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs, obs_new):
     """One Dormand-Prince step of size ``h`` from ``y`` (``stages[0]`` its rates): the
-    fifth-order result in ``y_new``, ``stages[6]`` the rates there. Returns the scaled error
-    norm max_j |e_j| / (rtol (scale_j + max(|y_j|, |y_new_j|))), inf if the gas collapses at a
-    stage or a value is not finite."""
+    fifth-order result in ``y_new``, ``stages[6]`` the rates there, ``obs_new`` what is observed
+    there (``obs``: scratch). Returns the scaled error norm max_j |e_j| / (rtol (scale_j +
+    max(|y_j|, |y_new_j|))), inf if the gas collapses at a stage or a value is not finite."""
     limit = -prm["atmospheric_pressure"]
     for i in range(1, 7):
         for j in range(N_STATE):
@@ -764,7 +804,8 @@ def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol):
             for m in range(i):
                 acc += DP_A[i, m] * stages[m, j]
             ys[j] = y[j] + h * acc
-        if rates_row(ys, cmd, prm, k, tau_table, stages[i]) < limit:
+        target = obs_new if i == 6 else obs
+        if state_rates(ys, cmd, prm, k, tau_table, stages[i], target) < limit:
             return np.inf
     err = 0.0
     for j in range(N_STATE):
@@ -790,44 +831,169 @@ def hermite(y, f0, y1, f1, h, theta, out):
         out[j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
 
 
+#: Quantities whose peaks :func:`peaks_between_steps` refines between steps: stroke, stroke
+#: velocity (compression), its negative (rebound), strut, tire and damping force, pressure drop.
+PEAK_STROKE, PEAK_COMPRESSION, PEAK_REBOUND, PEAK_STRUT, PEAK_TIRE, PEAK_DAMPING, PEAK_DP = range(7)
+
+#: A local maximum between steps is refined when the parabola through the three steps comes
+#: within this fraction of the run's peak so far (lower ones cannot raise it).
+PEAK_REFINE_MARGIN = 1e-3
+
+
 @jitable
-def parabola_peak(t0, q0, t1, q1, t2, q2):
-    """The vertex value of the parabola through three samples if the middle one is a local
-    maximum (q1 >= q0, q1 > q2), else -inf."""
-    if not (q1 >= q0 and q1 > q2 and t0 >= 0.0):
-        return -np.inf
+def peak_quantity(code, y, obs):
+    """The value of peak quantity ``code`` (``PEAK_*``) at state ``y`` observed as ``obs``."""
+    if code == PEAK_STROKE:
+        return y[0] - y[2]
+    if code == PEAK_COMPRESSION:
+        return obs["stroke_velocity"]
+    if code == PEAK_REBOUND:
+        return -obs["stroke_velocity"]
+    if code == PEAK_STRUT:
+        return obs["strut_force"]
+    if code == PEAK_TIRE:
+        return obs["tire_force"]
+    if code == PEAK_DAMPING:
+        return obs["damping_force"]
+    return obs["pressure_drop"]
+
+
+@jitable
+def parabola_vertex(t0, q0, t1, q1, t2, q2):
+    """(time, value) of the vertex of the parabola through three samples, (t1, -inf) if it
+    opens upward (no maximum)."""
     d1 = (q1 - q0) / (t1 - t0)
     a = ((q2 - q1) / (t2 - t1) - d1) / (t2 - t0)
     if not a < 0.0:
-        return -np.inf
+        return t1, -np.inf
     tp = min(max(0.5 * (t0 + t1) - d1 / (2.0 * a), t0), t2)
-    return q0 + d1 * (tp - t0) + a * (tp - t0) * (tp - t1)
+    return tp, q0 + d1 * (tp - t0) + a * (tp - t0) * (tp - t1)
 
 
 @jitable
-def peaks_between_steps(t0, r0, t1, r1, t2, r2, first_open, summary):
-    """Raise the summary's peaks (stroke velocity both ways, strut, tire and damping force,
-    pressure drop) to the vertex of the parabola through three accepted steps where the middle
-    one is a local maximum: with steps of a millisecond, a peak between step points would
-    otherwise be missed by about its curvature times h^2."""
-    sd0, sd1, sd2 = r0[0] - r0[2], r1[0] - r1[2], r2[0] - r2[2]
-    summary["peak_stroke_velocity"] = max(
-        summary["peak_stroke_velocity"], parabola_peak(t0, sd0, t1, sd1, t2, sd2)
-    )
-    summary["least_stroke_velocity"] = min(
-        summary["least_stroke_velocity"], -parabola_peak(t0, -sd0, t1, -sd1, t2, -sd2)
-    )
-    fp = parabola_peak(t0, r0[10], t1, r1[10], t2, r2[10])
-    summary["peak_strut_force"] = max(summary["peak_strut_force"], fp)
-    summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], fp)
-    if first_open:
-        summary["first_peak_strut_force"] = max(summary["first_peak_strut_force"], fp)
-    tire = parabola_peak(t0, r0[11], t1, r1[11], t2, r2[11])
-    summary["peak_tire_force"] = max(summary["peak_tire_force"], tire)
-    damp = parabola_peak(t0, r0[12], t1, r1[12], t2, r2[12])
-    summary["peak_damping_force"] = max(summary["peak_damping_force"], damp)
-    dp = parabola_peak(t0, r0[13], t1, r1[13], t2, r2[13])
-    summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], dp)
+def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, yi, fi, obs):
+    """The maximum of peak quantity ``code`` over the two steps ``steps`` = (t_a, y_a, f_a, t_b,
+    y_b, f_b, t_c, y_c, f_c) (accepted states and their rates), the middle sample (t1, q1) the
+    largest of three: successive parabolic interpolation on the cubic Hermite interpolant of the
+    steps, the quantity evaluated at the interpolated state (:func:`state_rates`), until the
+    vertex moves by less than 1e-6 of the two steps (at most 8 evaluations). Returns the largest
+    value evaluated."""
+    ta, ya, fa, tb, yb, fb, tc, yc, fc = steps
+    for _ in range(8):
+        tp, _q = parabola_vertex(t0, q0, t1, q1, t2, q2)
+        if _q == -np.inf or abs(tp - t1) <= 1e-6 * (tc - ta) or tp <= t0 or tp >= t2:
+            break
+        if tp <= tb:
+            hermite(ya, fa, yb, fb, tb - ta, (tp - ta) / (tb - ta), yi)
+        else:
+            hermite(yb, fb, yc, fc, tc - tb, (tp - tb) / (tc - tb), yi)
+        if code != PEAK_STROKE:
+            state_rates(yi, cmd, prm, k, tau_table, fi, obs)
+        qp = peak_quantity(code, yi, obs)
+        if qp >= q1:  # the new best: the old middle bounds it on its side
+            if tp < t1:
+                t2, q2 = t1, q1
+            else:
+                t0, q0 = t1, q1
+            t1, q1 = tp, qp
+        elif tp < t1:
+            t0, q0 = tp, qp
+        else:
+            t2, q2 = tp, qp
+    return q1
+
+
+@jitable
+def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, scratch, summary):
+    """Raise the summary's peaks (stroke, stroke velocity both ways, strut, tire and damping
+    force, pressure drop) to the maximum between the three accepted steps ``steps`` (see
+    :func:`refine_peak`; ``o0``, ``o1``, ``o2`` their observations) where the middle one is a
+    local maximum that could raise the run's peak: with steps of a millisecond, a peak between
+    step points would otherwise be missed by about its curvature times h^2. ``scratch``: (yi,
+    fi, obs) work space."""
+    ta, ya, _fa, tb, yb, _fb, tc, yc, _fc = steps
+    if ta < 0.0:
+        return
+    yi, fi, obs = scratch
+    for code in range(7):
+        q0 = peak_quantity(code, ya, o0)
+        q1 = peak_quantity(code, yb, o1)
+        q2 = peak_quantity(code, yc, o2)
+        if not (q1 >= q0 and q1 > q2):
+            continue
+        if code == PEAK_STROKE:
+            best = summary["peak_stroke"]
+        elif code == PEAK_COMPRESSION:
+            best = summary["peak_stroke_velocity"]
+        elif code == PEAK_REBOUND:
+            best = -summary["least_stroke_velocity"]
+        elif code == PEAK_STRUT:
+            best = summary["peak_strut_force"]
+            if first_open:
+                best = min(best, summary["first_peak_strut_force"])
+        elif code == PEAK_TIRE:
+            best = summary["peak_tire_force"]
+        elif code == PEAK_DAMPING:
+            best = summary["peak_damping_force"]
+        else:
+            best = summary["peak_pressure_drop"]
+        if parabola_vertex(ta, q0, tb, q1, tc, q2)[1] < best - PEAK_REFINE_MARGIN * abs(best):
+            continue
+        q = refine_peak(code, steps, ta, q0, tb, q1, tc, q2, cmd, prm, k, tau_table, yi, fi, obs)
+        if code == PEAK_STROKE:
+            summary["peak_stroke"] = max(summary["peak_stroke"], q)
+        elif code == PEAK_COMPRESSION:
+            summary["peak_stroke_velocity"] = max(summary["peak_stroke_velocity"], q)
+        elif code == PEAK_REBOUND:
+            summary["least_stroke_velocity"] = min(summary["least_stroke_velocity"], -q)
+        elif code == PEAK_STRUT:
+            summary["peak_strut_force"] = max(summary["peak_strut_force"], q)
+            summary["peak_strut_force_signed"] = max(summary["peak_strut_force_signed"], q)
+            if first_open:
+                summary["first_peak_strut_force"] = max(summary["first_peak_strut_force"], q)
+        elif code == PEAK_TIRE:
+            summary["peak_tire_force"] = max(summary["peak_tire_force"], q)
+        elif code == PEAK_DAMPING:
+            summary["peak_damping_force"] = max(summary["peak_damping_force"], q)
+        else:
+            summary["peak_pressure_drop"] = max(summary["peak_pressure_drop"], q)
+
+
+@jitable
+def step_rows(
+    trace,
+    row,
+    sample_period,
+    t,
+    h,
+    t_new,
+    y,
+    f0,
+    y1,
+    f1,
+    cmd,
+    prm,
+    k,
+    tau_table,
+    e0,
+    yi,
+    fi,
+    obs,
+    max_res,
+):
+    """Write the trace rows that fall in the step from (t, ``y``, ``f0``) to (t_new, ``y1``,
+    ``f1``): the cubic Hermite interpolant of the step, the forces and energies evaluated at the
+    interpolated state. Returns (the next row, the largest |energy residual| so far)."""
+    n_rows = trace.shape[0]
+    while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
+        tr = row * sample_period
+        hermite(y, f0, y1, f1, h, (tr - t) / h, yi)
+        state_rates(yi, cmd, prm, k, tau_table, fi, obs)
+        residual, en = observed_residual(yi, obs, prm, e0)
+        max_res = max(max_res, abs(residual))
+        record_row(trace, row, tr, yi, cmd, prm, fi, obs, en, residual)
+        row += 1
+    return row, max_res
 
 
 @jitable
@@ -837,7 +1003,6 @@ def integrate_adaptive(
     rtol,
     h0,
     h_max,
-    h_contact,
     max_steps,
     sample_period,
     energy_every,
@@ -852,10 +1017,11 @@ def integrate_adaptive(
     control (:func:`dp_attempt`, local error per step below ``rtol`` of each state plus its scale:
     stroke limit, touchdown speed, current range, impact energy). The step shrinks by itself where
     the forces bend sharply (end-stop and tire contacts, stroke reversals through the smoothed
-    jump) and grows in between, up to ``h_max``; on the bottom stop it is at most ``h_contact``,
-    so the stop's force pulse (the run's peak force when it bottoms) is sampled finely enough.
+    jump) and grows in between, up to ``h_max``.
 
-    Peaks and energies are observed at every accepted step; trace rows, every ``sample_period``
+    Peaks and energies are observed at every accepted step, and a peak between steps (the
+    bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
+    (:func:`peaks_between_steps`); trace rows, every ``sample_period``
     from t = 0, are the cubic Hermite interpolant of the step's end states and rates (the output
     sampling does not set the step), with the forces evaluated at the interpolated state.
     Returns the number of trace rows written.
@@ -864,8 +1030,15 @@ def integrate_adaptive(
     y_new = np.empty(N_STATE)
     ys = np.empty(N_STATE)
     yi = np.empty(N_STATE)
-    stages = np.empty((7, N_RATES))
+    fi = np.empty(N_STATE)
+    stages = np.empty((7, N_STATE))
     scale = np.empty(N_STATE)
+    y_prev = np.zeros(N_STATE)
+    f_prev = np.zeros(N_STATE)
+    # observations: scratch, then a ring of the previous, current and new accepted states
+    obs = np.zeros(5, OBSERVED_DTYPE)
+    i_prev, i_now, i_new = 2, 3, 4
+    scratch = (yi, fi, obs[1])
     for j in range(N_STATE):
         y[j] = y0[j]
     if prm["coil_time_constant"] <= 0.0:
@@ -881,8 +1054,8 @@ def integrate_adaptive(
     scale[2] = x_ref
     scale[3] = v_ref
     scale[4] = max(prm["current_max"], 1e-3)
-    rates_row(y, cmd, prm, k, tau_table, stages[0])
-    status = observe(y, stages[0], prm, summary)
+    state_rates(y, cmd, prm, k, tau_table, stages[0], obs[i_now])
+    status = observe(y, obs[i_now], prm, summary)
     n_rows = trace.shape[0]
     row = 0
     max_res = 0.0
@@ -891,20 +1064,18 @@ def integrate_adaptive(
     steps = 0
     if status == STATUS_OK and n_rows > 0:
         residual, en = energy_residual(y, prm, e0)
-        record_row(trace, 0, 0.0, y, cmd, prm, stages[0], en, residual)
+        record_row(trace, 0, 0.0, y, cmd, prm, stages[0], obs[i_now], en, residual)
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
-    r_prev = np.zeros(N_RATES)
-    r_now = stages[0].copy()
     while status == STATUS_OK and t < end:
         if steps >= max_steps:
             status = STATUS_NONFINITE
             break
-        if y[0] - y[2] > prm["stroke_limit"]:  # on the bottom stop: resolve the force pulse's peak
-            h = min(h, h_contact)
         h = min(h, h_max, duration - t)
-        err = dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol)
+        err = dp_attempt(
+            y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs[0], obs[i_new]
+        )
         if not err <= 1.0:
             summary["rejected_steps"] += 1.0
             if err == np.inf:
@@ -915,29 +1086,55 @@ def integrate_adaptive(
                 status = STATUS_GAS_COLLAPSE if err == np.inf else STATUS_NONFINITE
             continue
         t_new = t + h if duration - t - h > 1e-12 * duration else duration
-        while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
-            tr = row * sample_period
-            hermite(y, stages[0], y_new, stages[6], h, (tr - t) / h, yi)
-            ri = state_rates(yi[0], yi[1], yi[2], yi[3], yi[4], cmd, prm, k, tau_table)
-            residual, en = energy_residual(yi, prm, e0)
-            max_res = max(max_res, abs(residual))
-            record_row(trace, row, tr, yi, cmd, prm, ri, en, residual)
-            row += 1
-        for j in range(N_STATE):
-            y[j] = y_new[j]
-        for j in range(N_RATES):
-            stages[0, j] = stages[6, j]
+        if row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
+            row, max_res = step_rows(
+                trace,
+                row,
+                sample_period,
+                t,
+                h,
+                t_new,
+                y,
+                stages[0],
+                y_new,
+                stages[6],
+                cmd,
+                prm,
+                k,
+                tau_table,
+                e0,
+                yi,
+                fi,
+                obs[0],
+                max_res,
+            )
         first_open = summary["first_compression_done"] == 0.0
-        status = observe(y, stages[0], prm, summary)
-        peaks_between_steps(t_prev, r_prev, t, r_now, t_new, stages[0], first_open, summary)
-        for j in range(N_RATES):
-            r_prev[j] = r_now[j]
-            r_now[j] = stages[0, j]
+        status = observe(y_new, obs[i_new], prm, summary)
+        steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
+        peaks_between_steps(
+            steps3,
+            obs[i_prev],
+            obs[i_now],
+            obs[i_new],
+            first_open,
+            cmd,
+            prm,
+            k,
+            tau_table,
+            scratch,
+            summary,
+        )
+        for j in range(N_STATE):
+            y_prev[j] = y[j]
+            f_prev[j] = stages[0, j]
+            y[j] = y_new[j]
+            stages[0, j] = stages[6, j]
+        i_prev, i_now, i_new = i_now, i_new, i_prev
         t_prev = t
         t = t_new
         steps += 1
         if steps % energy_every == 0:
-            residual, en = energy_residual(y, prm, e0)
+            residual, en = observed_residual(y, obs[i_now], prm, e0)
             if not math.isfinite(residual):
                 status = STATUS_NONFINITE
             max_res = max(max_res, abs(residual))
@@ -986,7 +1183,6 @@ def run_adaptive(
     rtol,
     h0,
     h_max,
-    h_contact,
     max_steps,
     sample_period,
     prm,
@@ -1003,7 +1199,6 @@ def run_adaptive(
         rtol,
         h0,
         h_max,
-        h_contact,
         max_steps,
         sample_period,
         1,
@@ -1017,7 +1212,7 @@ def run_adaptive(
 
 
 def run_batch_adaptive(
-    y0s, duration, rtol, h0s, h_max, h_contact, max_steps, prms, k, tau_table, cmds, summaries
+    y0s, duration, rtol, h0s, h_max, max_steps, prms, k, tau_table, cmds, summaries
 ):
     """Kernel: many drops at constant currents (rows of ``y0s``, ``prms``, ``cmds``) by the
     adaptive Dormand-Prince step, summaries only."""
@@ -1029,7 +1224,6 @@ def run_batch_adaptive(
             rtol,
             h0s[j],
             h_max,
-            h_contact,
             max_steps,
             1.0,
             BATCH_ENERGY_EVERY,
@@ -1069,11 +1263,10 @@ def run_batch(y0s, dts, n_steps, prms, k, tau_table, kind, cparams, t_table, i_t
 
 
 def rates_vector(y, current_command, prm, k, tau_table, out):
-    """Kernel: the state derivative as an array (for scipy's solve_ivp reference)."""
-    r = state_rates(y[0], y[1], y[2], y[3], y[4], current_command, prm, k, tau_table)
-    for j in range(N_STATE):
-        out[j] = r[j]
-    return r[9]
+    """Kernel: the state derivative as an array (for scipy's solve_ivp reference); returns the
+    gauge gas pressure [Pa]."""
+    obs = np.zeros(1, OBSERVED_DTYPE)
+    return state_rates(y, current_command, prm, k, tau_table, out, obs[0])
 
 
 def observe_rows(times, states, command, prm, k, tau_table, out):
@@ -1081,9 +1274,11 @@ def observe_rows(times, states, command, prm, k, tau_table, out):
     e0 = np.sum(
         np.array(mechanical_energy(states[0, 0], states[0, 1], states[0, 2], states[0, 3], prm))
     )
+    rates = np.empty(N_STATE)
+    obs = np.zeros(1, OBSERVED_DTYPE)
     for j in range(times.shape[0]):
         y = states[j]
-        r = state_rates(y[0], y[1], y[2], y[3], y[4], command, prm, k, tau_table)
+        state_rates(y, command, prm, k, tau_table, rates, obs[0])
         en = mechanical_energy(y[0], y[1], y[2], y[3], prm)
         residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
-        record_row(out, j, times[j], y, command, prm, r, en, residual)
+        record_row(out, j, times[j], y, command, prm, rates, obs[0], en, residual)

@@ -67,6 +67,13 @@ def kernel_parameters(design, rig: Rig, losses="total"):
     """(prm vector, valve constants, tau table) of a design on a rig for the compiled kernel."""
     if losses not in ("total", "major", "none"):
         raise InputError("losses", losses, '"total" (Eq 31), "major" (Eq 33) or "none" (no damper)')
+    if losses != "none" and design.fluid.viscosity_curve is not None:
+        raise InputError(
+            "fluid.plastic_viscosity_curve",
+            "a viscosity that varies with the field",
+            "a design with one plastic viscosity for the drop simulator (its kernel holds one mu); "
+            "leave the curve out, with fluid.plastic_viscosity at the drop's current",
+        )
     tau, cur0, cur_step = tau_table(design)
     prm = np.zeros(1, dy.PARAM_DTYPE)[0]  # a record viewing its one-row array
     prm["sprung_mass"] = rig.sprung_mass
@@ -154,11 +161,8 @@ MAX_STEPS = 50_000_000
 ADAPTIVE_RTOL = 1e-8
 
 
-#: Largest adaptive step [s], and the largest while the strut is on an end stop.
-MAX_ADAPTIVE_STEP = 2e-3
-
-
-CONTACT_STEP = 1e-4
+#: Largest adaptive step [s].
+MAX_ADAPTIVE_STEP = 5e-3
 
 
 #: A step that fits a run this long [s] into :data:`MAX_STEPS` is sound: a longer run is refused
@@ -293,9 +297,10 @@ _PREPARED_SIZE = 8
 
 def prepare(design, rig, losses="total") -> Prepared:
     """Check a design on a rig (``rig``: a Rig, a built-in name or a TOML path) and pack it for
-    the kernel (:class:`Prepared`). The checks run every call; the packing (the yield-stress
-    table, the coil's limits, the stable step, the static balance) is kept for the last few
-    design/rig pairs, so repeated drops of one design pay it once.
+    the kernel (:class:`Prepared`). The checks of the rig against the design and the packing
+    (the yield-stress table, the coil's limits, the stable step, the static balance) are kept
+    for the last few design/rig pairs (both are frozen: a pair that passed once passes again),
+    so repeated drops of one design pay them once.
 
     Raises
     ------
@@ -303,11 +308,11 @@ def prepare(design, rig, losses="total") -> Prepared:
         A bad rig or rig file, a rig that does not fit the design, an unknown loss model.
     """
     rig = load_rig(rig)
-    check_rig(design, rig)
     key = (id(design), id(rig), losses)
     hit = _PREPARED.get(key)
     if hit is not None and hit[0] is design and hit[1] is rig:
         return hit[2]
+    check_rig(design, rig)
     prm, k, tau = kernel_parameters(design, rig, losses)
     z1, ds, s0 = static_terms(design, rig)
     out = Prepared(

@@ -10,6 +10,7 @@ this module used to hold are importable from here still.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import replace
 
@@ -24,7 +25,6 @@ from .controllers import controller_from
 from .far23 import limit_drop_height_far23_725a, reserve_drop_height_far23_727
 from .prepare import (
     ADAPTIVE_RTOL,
-    CONTACT_STEP,
     MAX_ADAPTIVE_STEP,
     MAX_STEPS,
     check_current,
@@ -140,7 +140,7 @@ def simulate_drop(
         ("impact_energy", impact_energy),
         ("current", current),
     ):
-        if value is not None and np.size(value) != 1:
+        if value is not None and type(value) is not float and np.size(value) != 1:
             raise InputError(
                 name,
                 value,
@@ -164,8 +164,8 @@ def simulate_drop(
             )
         )[0]
     )
-    duration = float(finite_array(duration, "duration"))
-    sample_rate = float(finite_array(sample_rate, "sample_rate"))
+    duration = _finite_float(duration, "duration")
+    sample_rate = _finite_float(sample_rate, "sample_rate")
     if duration <= 0:
         raise InputError("duration", duration, "a time > 0 s")
     if sample_rate <= 0:
@@ -187,8 +187,9 @@ def simulate_drop(
         )
     )
     kind, cparams, t_tab, i_tab = ctrl.encode(rig, design, v0)
-    i0 = float(
-        np.clip(cparams[0] if kind != 1 else i_tab[0], prm["current_min"], prm["current_max"])
+    i0 = min(
+        max(float(cparams[0] if kind != 1 else i_tab[0]), float(prm["current_min"])),
+        float(prm["current_max"]),
     )
     y0 = initial_state(run.top_out, v0, i0)
     sv = np.zeros(1, dy.SUMMARY_DTYPE)[0]
@@ -196,14 +197,13 @@ def simulate_drop(
         # the explicit step's stability bounds the adaptive one too: refuse the same rigs
         check_run_size(design, rig, losses, dt_target, duration, sample_rate)
         n_rows = math.floor(duration * sample_rate * (1.0 + 1e-12)) + 1
-        trace = np.zeros(n_rows, dy.TRACE_DTYPE)
+        trace = np.empty(n_rows, dy.TRACE_DTYPE)  # the kernel writes rows[:returned]
         rows = compile_kernel(dy.run_adaptive)(
             y0,
             duration,
             ADAPTIVE_RTOL,
             dt_target,
             MAX_ADAPTIVE_STEP,
-            CONTACT_STEP,
             MAX_STEPS,
             1.0 / sample_rate,
             prm,
@@ -219,28 +219,30 @@ def simulate_drop(
         check_run_size(design, rig, losses, dt, duration, sample_rate)
         every = round(1.0 / (sample_rate * dt))
         n_steps = round(duration / dt)
-        trace = np.zeros(n_steps // every + 1, dy.TRACE_DTYPE)
+        trace = np.empty(n_steps // every + 1, dy.TRACE_DTYPE)
         rows = compile_kernel(dy.run_single)(
             y0, dt, n_steps, every, prm, k, tau, kind, cparams, t_tab, i_tab, trace, sv
         )
     raise_status(int(sv["status"]), dt, sv["steps"], time_step is not None)
-    summary = drop_summary(sv, prm, v0, ie, limit_load_factor)
-    if summary.energy_residual_relative > RESIDUAL_LIMIT:
-        raise residual_error(
-            f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
-        )
     label = getattr(ctrl, "label", None)
-    summary = replace(
-        summary,
+    summary = drop_summary(
+        sv,
+        prm,
+        v0,
+        ie,
+        limit_load_factor,
         time_step=dt,
         controller=label(design.current_range) if label else repr(ctrl),
         target_force=float(cparams[0]) if kind == dy.CTRL_PLATEAU else None,
         losses=losses,
     )
-    # plain object labels: pandas' arrow-backed string inference costs ~1 ms per frame here
+    if summary.energy_residual_relative > RESIDUAL_LIMIT:
+        raise residual_error(
+            f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
+        )
     df = pd.DataFrame(
         trace[:rows].view(np.float64).reshape(rows, dy.N_TRACE),
-        columns=pd.Index(TRACE_HEADERS, dtype=object),
+        columns=_trace_index(),
         copy=False,
     )
     cond = {
@@ -252,6 +254,24 @@ def simulate_drop(
         "time_step": dt,
     }
     return DropResult(trace=df, summary=summary, design=design, rig=rig, conditions=cond)
+
+
+def _finite_float(value, name):
+    """A finite float from a number (fast path) or anything :func:`finite_array` takes (and
+    judges)."""
+    if type(value) is float and math.isfinite(value):
+        return value
+    return float(finite_array(value, name))
+
+
+@functools.cache
+def _trace_index():
+    """The trace DataFrame's column index, built once (pandas indexes are immutable, so frames
+    may share one); plain object labels: pandas' arrow-backed string inference costs ~1 ms per
+    frame here."""
+    import pandas as pd
+
+    return pd.Index(TRACE_HEADERS, dtype=object)
 
 
 def far23_drop_test(design, rig, wing_loading, limit_load_factor, reserve=False, **kwargs):
