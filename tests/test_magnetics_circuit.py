@@ -357,3 +357,25 @@ def test_fem_kind_is_computed_once_and_cached_on_disk(tmp_path, monkeypatch, kan
     softer = MagneticsSettings(mesh_scale=3.0, core_material="AISI1010")
     assert analysis._fem_cache_key(coarse, softer, 1.5) != key
     assert math.isfinite(h)
+
+
+def test_plain_python_and_compiled_kernel_agree_to_the_bit(kang_circuit):
+    """The Newton kernel run as plain Python (small calls) and compiled by numba (large ones)
+    give the same fields and flux densities, bit for bit, over the whole current range."""
+    import importlib
+
+    from mrshock._jit import compile_kernel
+
+    module = importlib.import_module("mrshock.magnetics.circuit")  # the name is also a function
+    net = module._network(kang_circuit.geometry, MagneticsSettings())
+    t = net.tables
+    arrays = (net.node_a, net.node_b, net.area, net.length, net.mmf_per_current)
+    args = (*arrays, t.shifted, t.h, t.b, t.slope, t.w, t.offset)
+    currents = np.linspace(0.0, 3.0, 13)
+    results = []
+    for kernel in (module._newton_kernel, compile_kernel(module._newton_kernel)):
+        hb, b = np.zeros((currents.size, net.area.size)), np.zeros((currents.size, net.area.size))
+        assert kernel(args, currents, module.NEWTON_TOLERANCE, hb, b) > 0
+        results.append((hb, b))
+    assert np.array_equal(results[0][0], results[1][0])
+    assert np.array_equal(results[0][1], results[1][1])

@@ -19,8 +19,10 @@ with B(H) the material's B-H curve (:class:`.materials.BHCurve`, its mu0-slope e
 the table). Kirchhoff's flux law at every node, sum phi = 0, is the stationarity condition of the
 convex co-energy sum_b A_b l_b w*(H_b), w*(H) = integral_0^H B dH'; Newton's method with
 backtracking on the co-energy therefore converges from zero for every current (the same argument
-as the FEM's, :mod:`.fem`). One numba-compiled kernel (:mod:`mrshock._jit`, cached on disk) runs
-the currents one after another, each from the previous solution scaled by the current ratio.
+as the FEM's, :mod:`.fem`). One kernel runs the currents one after another, each from the
+previous solution scaled by the current ratio: as plain Python for the first few calls (about a
+millisecond per current, the same numbers to the bit) and compiled by numba (:mod:`mrshock._jit`,
+cached on disk; loading it costs about a second) once they have cost half a second.
 
 Flux tubes (k poles, k-1 coils; pole j of length L_j, gap g = t_o, coil height h, N turns):
 
@@ -71,6 +73,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -90,6 +93,13 @@ LAYER_MODE_AMPLITUDE = 8 / math.pi**2
 
 #: Newton stops when every step changes the potentials by less than this (relative to N I).
 NEWTON_TOLERANCE = 1e-10
+
+#: The kernel runs as plain Python (estimated at this many seconds per current) until those runs
+#: would pass :data:`KERNEL_LOAD_SECONDS`, then numba loads it: the ski-rental rule, at most about
+#: twice what loading first would have cost; one ``field`` or ``check`` pays no numba load.
+INTERPRETED_SECONDS_PER_CURRENT = 1.5e-3
+KERNEL_LOAD_SECONDS = 0.5
+_interpreted_seconds = [0.0]
 
 _STEEL, _FLUID, _AIR, _STRUT = 0, 1, 2, 3
 
@@ -290,8 +300,6 @@ class _Tables:
 
 def _solve(net: _Network, currents: np.ndarray):
     """Branch fields H [A/m] and flux densities B [T], arrays (currents x branches)."""
-    from .._jit import compile_kernel
-
     currents = np.ascontiguousarray(currents, dtype=float)
     t = net.tables
     bound = 2 * np.abs(net.mmf_per_current).sum() * np.max(np.abs(currents), initial=0.0)
@@ -300,7 +308,7 @@ def _solve(net: _Network, currents: np.ndarray):
     hb = np.zeros((currents.size, net.area.size))
     b = np.zeros_like(hb)
     arrays = (net.node_a, net.node_b, net.area, net.length, net.mmf_per_current)
-    steps = compile_kernel(_newton_kernel)(
+    steps = _kernel(currents.size)(
         (*arrays, t.shifted, t.h, t.b, t.slope, t.w, t.offset),
         currents,
         NEWTON_TOLERANCE,
@@ -314,6 +322,25 @@ def _solve(net: _Network, currents: np.ndarray):
             "check that the B-H curves increase strictly and the circuit's dimensions are > 0",
         )
     return hb, b
+
+
+def _kernel(currents: int):
+    """The Newton kernel for a call with ``currents`` currents: numba's once it is loaded or
+    worth loading, else the plain-Python function, timed into the running total."""
+    from .._jit import compile_kernel, is_compiled
+
+    spent = _interpreted_seconds[0] + INTERPRETED_SECONDS_PER_CURRENT * currents
+    if is_compiled(_newton_kernel) or spent > KERNEL_LOAD_SECONDS:
+        return compile_kernel(_newton_kernel)
+
+    def timed(*args):
+        start = time.perf_counter()
+        try:
+            return _newton_kernel(*args)
+        finally:
+            _interpreted_seconds[0] += time.perf_counter() - start
+
+    return timed
 
 
 def _newton_kernel(net, currents, tol, hb_out, b_out):
