@@ -32,6 +32,7 @@ lowers it, so the iteration cannot diverge.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,8 +54,13 @@ class Solution:
     newton_decrement: float
 
 
-def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh):
+def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh, cache: bool = True):
     """Mesh axis-aligned rectangles (r0, r1, z0, z1, name) into one conforming 2D netgen mesh.
+
+    Meshing the valve takes about half a second, loading a saved mesh 20 ms: the mesh is kept in
+    ``mesh/<hash>.vol.gz`` under :func:`mrshock._files.cache_dir`, keyed by a SHA-256 of the
+    arguments, this function's source and the netgen version (the reloaded points equal the
+    generated ones to the last bit or two, 1e-16 m).
 
     Parameters
     ----------
@@ -67,11 +73,53 @@ def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh):
         (left is r = r_min, the axis when r_min = 0).
     global_maxh : float
         Largest element size anywhere [m].
+    cache : bool
+        Read and write the on-disk mesh cache (a read-only or unusable cache folder only costs
+        the meshing).
 
     Returns
     -------
     ngsolve.Mesh
     """
+    from netgen.meshing import NgException
+    from ngsolve import Mesh
+
+    rectangles = [(*map(float, r[:4]), str(r[4])) for r in rectangles]
+    path = _mesh_cache_path(rectangles, maxh, boundary_names, global_maxh) if cache else None
+    if path is not None and path.is_file():
+        mesh = Mesh(str(path))
+        if mesh.ne > 0 and set(mesh.GetMaterials()) == {r[4] for r in rectangles}:
+            return mesh
+    mesh = _generate_mesh(rectangles, maxh, boundary_names, global_maxh)
+    if path is not None:
+        tmp = path.with_name(f"{path.name[: -len('.vol.gz')]}.{os.getpid()}.tmp.vol.gz")
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            mesh.ngmesh.Save(str(tmp))
+            os.replace(tmp, path)
+        except (OSError, NgException):  # an unwritable cache: the mesh in memory is still good
+            tmp.unlink(missing_ok=True)
+    return mesh
+
+
+def _mesh_cache_path(rectangles, maxh, boundary_names, global_maxh):
+    import hashlib
+    import inspect
+    import json
+
+    import netgen
+
+    from .._files import cache_dir
+
+    sizes = sorted((str(k), float(v)) for k, v in maxh.items())
+    data = [rectangles, sizes, sorted(boundary_names.items()), float(global_maxh)]
+    digest = hashlib.sha256(json.dumps(data).encode())
+    digest.update(netgen.__version__.encode())
+    digest.update(inspect.getsource(_generate_mesh).encode())
+    return cache_dir() / "mesh" / f"{digest.hexdigest()[:24]}.vol.gz"
+
+
+def _generate_mesh(rectangles, maxh, boundary_names, global_maxh):
     from netgen.occ import Glue, OCCGeometry, WorkPlane, X, Y
     from ngsolve import Mesh
 
