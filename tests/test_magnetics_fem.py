@@ -319,3 +319,22 @@ def test_mesh_cache_gives_the_generated_mesh_and_survives_a_bad_file(kang, tmp_p
     assert saved.stat().st_size > 1000  # rewritten
     no_cache = fem.mesh_rectangles([(0, 1, 0, 1, "air")], {}, BOUNDARIES, 0.5, cache=False)
     assert no_cache.ne > 0 and len(list((tmp_path / "mesh").iterdir())) == 1
+
+
+def test_chord_steps_reach_the_newton_solution_with_fewer_factorisations(kang, monkeypatch):
+    """Chord steps (the factorised Jacobian kept while the decrement halves) converge to the
+    solution of plain Newton (a fresh Jacobian every step) to 1e-6 in every reported field
+    quantity, with fewer factorisations than steps."""
+    model = build_valve_model(kang, MagneticsSettings(mesh_scale=3.0))
+    sol = {}
+    for contraction in (0.0, fem.CHORD_CONTRACTION):  # 0: no chord step is ever good enough
+        monkeypatch.setattr(fem, "CHORD_CONTRACTION", contraction)
+        sol[contraction] = solve_current(model, 1.5)
+    newton, chord = sol[0.0], sol[fem.CHORD_CONTRACTION]
+    assert newton.factorisations == newton.newton_steps
+    assert chord.factorisations < chord.newton_steps
+    for quantity in (fem.mean_field_strength, fem.mean_flux_density):
+        assert quantity(chord, model.pole_names) == pytest.approx(
+            quantity(newton, model.pole_names), rel=1e-6
+        )
+    assert fem.stored_energy(chord) == pytest.approx(fem.stored_energy(newton), rel=1e-6)

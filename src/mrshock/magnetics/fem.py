@@ -26,7 +26,10 @@ for an increasing H(B), positive definite, since the energy is convex. Newton st
 given guess (zero gives as first step the linear solve with the initial permeability; a sweep in
 current passes on the scaled previous solution, i.e. continuation in current) and is damped by
 backtracking on the energy functional, which the exact solution minimises: each accepted step
-lowers it, so the iteration cannot diverge.
+lowers it, so the iteration cannot diverge. Steps reuse the factorised Jacobian while the
+decrement halves per step (chord steps, a fifth of the cost of a Newton step; the assembly of
+the Jacobian is most of a step's work), and solves on one mesh share the space, the functional
+and the symbolic factorisation.
 """
 
 from __future__ import annotations
@@ -52,6 +55,7 @@ class Solution:
     materials: dict
     newton_steps: int
     newton_decrement: float
+    factorisations: int
 
 
 def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh, cache: bool = True):
@@ -171,6 +175,80 @@ def _reluctivity(curve: BHCurve):
     return nu, nu.Integrate()
 
 
+#: A step on the factorised Jacobian of an earlier iterate (a chord step) is kept while its
+#: decrement is at most this fraction of the step before's; otherwise the Jacobian is assembled
+#: and factorised at the current iterate and the step recomputed. A chord step costs about a fifth
+#: of a Newton step (no assembly, no factorisation); on the valve, Newton itself cuts the
+#: decrement by 3-20x per step before its quadratic phase, and 0.5 needed the least work of
+#: 0.1, 0.25 and 0.5 (bench/bench_field_threads.py).
+CHORD_CONTRACTION = 0.5
+
+
+class _Problem:
+    """What the solves on one mesh share: the space, the energy functional (current densities as
+    parameters) and the Jacobian's sparse Cholesky factorisation (its ordering and symbolic
+    factorisation done once, numerical factorisations on it after)."""
+
+    def __init__(self, mesh, materials, current_regions, dirichlet, order):
+        import weakref
+
+        from ngsolve import H1, BilinearForm, Parameter, Variation, dx, x
+
+        self.mesh_ref = weakref.ref(mesh)
+        self.key = _problem_key(materials, current_regions, dirichlet, order)
+        self.curves = list(materials.values())  # keeps the ids in the key alive
+        self.fes = fes = H1(mesh, order=order, dirichlet=dirichlet)
+        u = fes.TrialFunction()
+        b2 = _flux_density_cf(u) * _flux_density_cf(u)
+        # One energy functional, E(A) = integral (w(B) - J A) r dr dz: NGSolve differentiates it
+        # for the residual (Apply) and the Jacobian (AssembleLinearization) and evaluates it
+        # (Energy) with the same quadrature, so the line search and the residual agree to
+        # round-off.
+        self.form = a = BilinearForm(fes, symmetric=True)
+        groups: dict = {}
+        for name, curve in materials.items():
+            groups.setdefault(id(curve), (curve, []))[1].append(name)
+        for curve, names in groups.values():
+            region = mesh.Materials("|".join(names))
+            density = b2 / (2 * MU0) if curve is None else 0.5 * _reluctivity(curve)[1](b2)
+            a += Variation((density * x).Compile() * dx(definedon=region))
+        self.current_density = {name: Parameter(0.0) for name in current_regions}
+        for name, j in self.current_density.items():
+            a += Variation(-j * u * x * dx(definedon=mesh.Materials(name)))
+        self.inverse = None
+
+    def factorise(self, vec) -> None:
+        """Assemble the Jacobian at ``vec`` and factorise it (numerically again on the first
+        factorisation's ordering and symbolic factorisation: the sparsity never changes)."""
+        self.form.AssembleLinearization(vec)
+        if self.inverse is None:
+            self.inverse = self.form.mat.Inverse(self.fes.FreeDofs(), inverse="sparsecholesky")
+        else:
+            self.inverse.Update()
+
+
+def _problem_key(materials, current_regions, dirichlet, order):
+    return (
+        tuple((name, id(curve)) for name, curve in materials.items()),
+        tuple(current_regions),
+        dirichlet,
+        order,
+    )
+
+
+#: The last problem (one mesh at a time: a sweep over currents); it keeps its mesh alive until a
+#: solve on another mesh replaces it.
+_PROBLEM: list = []
+
+
+def _problem(mesh, materials, current_regions, dirichlet, order) -> _Problem:
+    key = _problem_key(materials, current_regions, dirichlet, order)
+    if _PROBLEM and _PROBLEM[0].mesh_ref() is mesh and _PROBLEM[0].key == key:
+        return _PROBLEM[0]
+    _PROBLEM[:] = [_Problem(mesh, materials, current_regions, dirichlet, order)]
+    return _PROBLEM[0]
+
+
 def solve(
     mesh,
     materials: dict,
@@ -181,7 +259,15 @@ def solve(
     tol: float = 1e-10,
     max_steps: int = 60,
 ) -> Solution:
-    """Solve the axisymmetric nonlinear magnetostatic problem by damped Newton.
+    """Solve the axisymmetric nonlinear magnetostatic problem by damped Newton with chord steps.
+
+    After a full Newton step, the next step solves with the same factorised Jacobian (a chord
+    step: the Jacobian is symmetric positive definite, so its direction descends the energy),
+    and chord steps go on while each decrement is at most :data:`CHORD_CONTRACTION` of the one
+    before; otherwise the Jacobian is assembled and factorised at the current iterate and the
+    step recomputed (a Newton step). The backtracking on the energy is the same for both. A
+    solve on the mesh, materials and coils of the previous one reuses its space, functional
+    and symbolic factorisation (a sweep over currents).
 
     Parameters
     ----------
@@ -201,7 +287,8 @@ def solve(
     tol : float
         Stop when the Newton decrement squared, du . R(A), falls below ``tol`` times |E(A)|, the
         magnitude of the energy functional (at the solution of a linear problem, the stored
-        energy).
+        energy). On a chord step, du is the chord's, one that contracted by
+        :data:`CHORD_CONTRACTION`.
 
     Returns
     -------
@@ -210,34 +297,21 @@ def solve(
     Raises
     ------
     InputError
-        A mesh material without a material entry, or no convergence (never a silent result).
+        A mesh material without a material entry.
+    SolverError
+        No descent direction or no convergence (never a silent result).
     """
     import ngsolve as ng
-    from ngsolve import H1, BilinearForm, GridFunction, TaskManager, Variation, dx, x
+    from ngsolve import GridFunction, TaskManager
 
     missing = sorted(set(mesh.GetMaterials()) - set(materials))
     if missing:
         raise InputError("materials", missing[0], "a B-H curve or None for every mesh region")
-    fes = H1(mesh, order=order, dirichlet=dirichlet)
-    u = fes.TrialFunction()
-    bu = _flux_density_cf(u)
-    b2 = bu * bu
-    # One energy functional, E(A) = integral (w(B) - J A) r dr dz: NGSolve differentiates it for
-    # the residual (Apply) and the Jacobian (AssembleLinearization) and evaluates it (Energy) with
-    # the same quadrature, so the line search and the residual agree to round-off.
-    a = BilinearForm(fes, symmetric=True)
-    groups: dict = {}
-    for name, curve in materials.items():
-        groups.setdefault(id(curve), (curve, []))[1].append(name)
-    for curve, names in groups.values():
-        region = mesh.Materials("|".join(names))
-        density = b2 / (2 * MU0) if curve is None else 0.5 * _reluctivity(curve)[1](b2)
-        a += Variation((density * x).Compile() * dx(definedon=region))
+    problem = _problem(mesh, materials, sorted(current_density), dirichlet, order)
     for name, j in current_density.items():
-        if j != 0.0:
-            a += Variation(-float(j) * u * x * dx(definedon=mesh.Materials(name)))
-    gfu = GridFunction(fes)
-    b_gf = _flux_density_cf(gfu)
+        problem.current_density[name].Set(float(j))
+    a = problem.form
+    gfu = GridFunction(problem.fes)
 
     # NGSolve's task manager starts a thread per core whether or not the core is free, and its
     # threads spin-wait on each other: with another process on a core a solve ran 3x slower.
@@ -248,30 +322,30 @@ def solve(
         res = gfu.vec.CreateVector()
         du = gfu.vec.CreateVector()
         u_old = gfu.vec.CreateVector()
-        free = fes.FreeDofs()
         e_now = a.Energy(gfu.vec)
-        decrement = math.inf
-        inverse = None
-        reuse = False
+        previous = decrement = math.inf
+        fresh = chord = False  # the Jacobian is this iterate's / a chord step may follow
+        factorisations = 0
         for step in range(1, max_steps + 1):
             a.Apply(gfu.vec, res)
-            if not reuse:
-                a.AssembleLinearization(gfu.vec)
-                # The Jacobian's sparsity is the same at every step: factorise it numerically
-                # again on the first step's ordering and symbolic factorisation.
-                if inverse is None:
-                    inverse = a.mat.Inverse(free, inverse="sparsecholesky")
-                else:
-                    inverse.Update()
-            du.data = inverse * res
-            previous, decrement = decrement, abs(ng.InnerProduct(du, res))
-            # Where a full Newton step cut the decrement 100-fold (the quadratic phase, the
-            # Jacobian hardly changes any more), keep the factorised Jacobian for the next step:
-            # most often that step only confirms convergence, at a quarter of the cost.
-            reuse = previous < math.inf and decrement < 0.01 * previous and not reuse
+            if ng.Norm(res) == 0.0:  # no current and A = 0: solved exactly
+                decrement = 0.0
+                break
+            if not chord:
+                problem.factorise(gfu.vec)
+                factorisations, fresh = factorisations + 1, True
+            du.data = problem.inverse * res
+            decrement = abs(ng.InnerProduct(du, res))
+            contracted = decrement <= CHORD_CONTRACTION * previous
+            if not fresh and not contracted:  # a poor chord step: a Newton step instead
+                problem.factorise(gfu.vec)
+                factorisations, fresh = factorisations + 1, True
+                du.data = problem.inverse * res
+                decrement = abs(ng.InnerProduct(du, res))
             scale = max(abs(e_now), 1e-300)
             if decrement <= tol * scale:
                 break
+            previous = decrement
             u_old.data = gfu.vec
             alpha = 1.0
             while True:
@@ -288,7 +362,7 @@ def solve(
                     "check that the B-H curves increase strictly",
                 )
             e_now = e_new
-            reuse = reuse and alpha == 1.0
+            chord, fresh = alpha == 1.0, False
         else:
             raise SolverError(
                 "magnetics.newton",
@@ -298,10 +372,11 @@ def solve(
     return Solution(
         mesh=mesh,
         potential=gfu,
-        flux_density=b_gf,
+        flux_density=_flux_density_cf(gfu),
         materials=materials,
         newton_steps=step,
         newton_decrement=decrement,
+        factorisations=factorisations,
     )
 
 
