@@ -10,7 +10,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mrshock.errors import UnitError
-from mrshock.units import COMMON_UNITS, SI_UNITS, format_quantity, parse_quantity, registry
+from mrshock.units import (
+    COMMON_UNITS,
+    KELVIN_OFFSETS,
+    SI_UNITS,
+    format_quantity,
+    parse_quantity,
+    parse_temperature,
+    registry,
+)
 
 DIMENSION_OF = {si: dim for dim, si in reversed(list(SI_UNITS.items()))}
 NUMBERS = st.floats(1e-6, 1e6, allow_nan=False) | st.sampled_from([0.0, 1.0, 2.45, 0.1, 166.3])
@@ -48,3 +56,15 @@ def test_other_forms_and_errors_still_go_through_pint():
         parse_quantity("3 parsecs-ish", "length", "geometry.orifice_gap")
     with pytest.raises(UnitError, match="finite"):
         parse_quantity("1e999 mm", "length", "f")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-273.0, 1e4, allow_nan=False), st.sampled_from(sorted(KELVIN_OFFSETS)))
+def test_temperatures_read_without_pint_equal_pint(x, unit):
+    """Kelvin and Celsius are read without pint, to pint's number exactly."""
+    if unit == "K":
+        x = abs(x) + 1e-3
+    expected = registry().Quantity(x, unit).to("K").magnitude
+    assert parse_temperature(f"{x!r} {unit}", "f") == expected
+    with pytest.raises(UnitError, match="absolute temperature"):
+        parse_temperature(f"warm {unit}", "f")

@@ -89,7 +89,11 @@ COMMON_UNITS = {
     "ohm": ("ohm", 1.0),
     "ohm*m": ("ohm*m", 1.0),
     "K": ("K", 1.0),
+    "1/K": ("1/K", 1.0),
 }
+
+#: Temperature units read without pint: unit -> the kelvin value of its zero (pint's offsets).
+KELVIN_OFFSETS = {"K": 0.0, "degC": 273.15}
 
 _PLAIN_QUANTITY = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s+(\S+)\s*")
 
@@ -204,13 +208,19 @@ def parse_temperature(text: object, field: str) -> float:
     if not isinstance(text, str):
         raise UnitError(field, text, expected)
     number, _, unit = text.strip().partition(" ")
-    import pint
+    offset = KELVIN_OFFSETS.get(unit.strip())
+    if offset is not None:  # pint's x * 1 + offset, to the bit, without loading pint
+        try:
+            value = float(number) + offset
+        except ValueError:
+            raise UnitError(field, text, expected) from None
+    else:
+        import pint
 
-    ureg = registry()
-    try:
-        value = float(ureg.Quantity(float(number), unit.strip()).to("K").magnitude)
-    except (ValueError, pint.errors.PintError, AttributeError, TypeError, AssertionError):
-        raise UnitError(field, text, expected) from None
+        try:
+            value = float(registry().Quantity(float(number), unit.strip()).to("K").magnitude)
+        except (ValueError, pint.errors.PintError, AttributeError, TypeError, AssertionError):
+            raise UnitError(field, text, expected) from None
     if not (math.isfinite(value) and value > 0):
         raise UnitError(field, text, "a finite temperature above absolute zero")
     return value
