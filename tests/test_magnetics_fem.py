@@ -338,3 +338,18 @@ def test_chord_steps_reach_the_newton_solution_with_fewer_factorisations(kang, m
             quantity(newton, model.pole_names), rel=1e-6
         )
     assert fem.stored_energy(chord) == pytest.approx(fem.stored_energy(newton), rel=1e-6)
+
+
+def test_flux_density_samples_follow_the_solution_and_the_mesh(kang):
+    """Sampling keeps the located points of the last grid: samples of a second solution, and on a
+    second mesh, are still each one's own |B| at each point."""
+    r, z = np.linspace(5e-3, 15e-3, 4), np.linspace(-5e-3, 5e-3, 3)
+    for scale in (3.0, 2.5):
+        model = build_valve_model(kang, MagneticsSettings(mesh_scale=scale))
+        for current in (0.5, 1.5):
+            sol = solve_current(model, current)
+            grid = fem.sample_flux_density(sol, r, z)
+            for j, zj in enumerate(z):
+                for i, ri in enumerate(r):
+                    b = sol.flux_density(sol.mesh(ri, zj))
+                    assert grid[j, i] == pytest.approx(math.hypot(*b), rel=1e-12)

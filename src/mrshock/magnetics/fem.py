@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import math
 import os
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -190,8 +191,6 @@ class _Problem:
     factorisation done once, numerical factorisations on it after)."""
 
     def __init__(self, mesh, materials, current_regions, dirichlet, order):
-        import weakref
-
         from ngsolve import H1, BilinearForm, Parameter, Variation, dx, x
 
         self.mesh_ref = weakref.ref(mesh)
@@ -466,11 +465,20 @@ def saturation(sol: Solution, names, knee: float) -> tuple[float, float]:
     return b_max, frac
 
 
+_LOCATED: list = []  # (mesh, grid, located points) of the last grid sampled
+
+
 def sample_flux_density(sol: Solution, r, z) -> np.ndarray:
-    """|B| [T] on the grid r x z [m] (arrays, points inside the mesh), shape (len(z), len(r))."""
+    """|B| [T] on the grid r x z [m] (arrays, points inside the mesh), shape (len(z), len(r)).
+    The points located on the mesh are kept for the next call on the same mesh and grid."""
     from ngsolve import sqrt
 
     rr, zz = np.meshgrid(np.asarray(r, float), np.asarray(z, float))
-    pts = sol.mesh(rr.ravel(), zz.ravel())
+    key = (rr.shape, rr.tobytes(), zz.tobytes())
+    if _LOCATED and _LOCATED[0]() is sol.mesh and _LOCATED[1] == key:
+        pts = _LOCATED[2]
+    else:
+        pts = sol.mesh(rr.ravel(), zz.ravel())  # locating the points is 80 % of the cost
+        _LOCATED[:] = [weakref.ref(sol.mesh), key, pts]
     vals = sqrt(sol.flux_density * sol.flux_density)(pts)
     return np.asarray(vals, dtype=float).reshape(rr.shape)
