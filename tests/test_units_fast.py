@@ -15,6 +15,7 @@ from mrshock.units import (
     KELVIN_OFFSETS,
     SI_UNITS,
     format_quantity,
+    format_temperature,
     parse_quantity,
     parse_temperature,
     registry,
@@ -61,10 +62,15 @@ def test_other_forms_and_errors_still_go_through_pint():
 @settings(max_examples=200, deadline=None)
 @given(st.floats(-273.0, 1e4, allow_nan=False), st.sampled_from(sorted(KELVIN_OFFSETS)))
 def test_temperatures_read_without_pint_equal_pint(x, unit):
-    """Kelvin and Celsius are read without pint, to pint's number exactly."""
+    """Kelvin and Celsius are read and written without pint, to pint's numbers exactly."""
     if unit == "K":
         x = abs(x) + 1e-3
     expected = registry().Quantity(x, unit).to("K").magnitude
     assert parse_temperature(f"{x!r} {unit}", "f") == expected
+    kelvin = expected
+    assert (
+        format_temperature(kelvin, unit)
+        == f"{registry().Quantity(kelvin, 'K').to(unit).m:.12g} {unit}"
+    )
     with pytest.raises(UnitError, match="absolute temperature"):
         parse_temperature(f"warm {unit}", "f")

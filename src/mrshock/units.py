@@ -228,7 +228,11 @@ def parse_temperature(text: object, field: str) -> float:
 
 def format_temperature(value: float, unit: str = "degC") -> str:
     """Format a temperature [K] as text in ``unit`` (``296.15`` -> ``"23 degC"``)."""
-    mag = registry().Quantity(float(value), "K").to(unit).magnitude
+    offset = KELVIN_OFFSETS.get(unit)
+    if offset is not None:  # pint's (x - offset) / 1, to the bit, without loading pint
+        mag = float(value) - offset
+    else:
+        mag = registry().Quantity(float(value), "K").to(unit).magnitude
     return f"{float(mag):.12g} {unit}"
 
 
