@@ -27,10 +27,11 @@ def colormap(name: str):
     return matplotlib.colormaps[name]
 
 
-def save_figure(fig, path, dpi: int = 110) -> Path:
-    """Lay out (tight, unless ``fig`` has a layout engine of its own), write (format from the
-    suffix) at ``dpi`` [1/inch]; returns the path."""
-    if fig.get_layout_engine() is None:
+def save_figure(fig, path, dpi: int = 110, tight: bool = True) -> Path:
+    """Lay out (tight, unless ``fig`` has a layout engine of its own or ``tight`` is False: a
+    figure placed by ``subplots_adjust`` saves the tight layout's extra pass), write (format
+    from the suffix) at ``dpi`` [1/inch]; returns the path."""
+    if tight and fig.get_layout_engine() is None:
         fig.tight_layout()
     fig.savefig(path, dpi=dpi)
     return Path(path)
