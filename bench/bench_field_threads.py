@@ -59,9 +59,12 @@ def compare(ours: dict, theirs: dict) -> float:
     for key, values in theirs.items():
         if key in ours and isinstance(values, list) and values and isinstance(values[0], float):
             a, b = np.asarray(ours[key], float), np.asarray(values, float)
-            with np.errstate(invalid="ignore", divide="ignore"):
+            both = np.isfinite(a) & np.isfinite(b)  # e.g. circuit / FEM at 0 A
+            assert np.array_equal(both, np.isfinite(b)), f"{key}: not finite where it was"
+            if np.any(both):
+                a, b = a[both], b[both]
                 rel = np.abs(a - b) / np.maximum(np.abs(b), 1e-12 * np.abs(b).max())
-            worst = max(worst, float(np.nanmax(rel)))
+                worst = max(worst, float(np.max(rel)))
     return worst
 
 
@@ -88,13 +91,15 @@ def cli_section(trees: dict, repeats: int) -> None:
         f"load average {os.getloadavg()[0]:.1f} at the end: wall [s] / CPU [s]"
     )
     head = "".join(f"{tree:>22}" for tree in trees)
-    print(f"  {'core 1':<22}{head}{'baseline / this':>18}{'aim':>6}")
+    print(f"  {'core 1':<22}{head}{'baseline / this (wall, CPU)':>30}{'aim':>6}")
     for load in ("core 1 idle", "busy loop on core 1"):
         cells = "".join(f"{results[load, t][0]:11.2f}{results[load, t][1]:11.2f}" for t in trees)
         ratio = ""
         if "baseline" in trees:
-            ratio = f"{results[load, 'baseline'][0] / results[load, 'this tree'][0]:17.2f}x"
+            ours, theirs = results[load, "this tree"], results[load, "baseline"]
+            ratio = f"{theirs[0] / ours[0]:22.2f}x{theirs[1] / ours[1]:6.2f}x"
         print(f"  {load:<22}{cells}{ratio}{AIM:6.1f}")
+    print("  (on a shared machine the wall time includes other processes on core 0; CPU does not)")
     if "baseline" in trees:
         worst = max(
             compare(results[load, "this tree"][2], results[load, "baseline"][2])
