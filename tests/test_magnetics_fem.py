@@ -353,3 +353,27 @@ def test_flux_density_samples_follow_the_solution_and_the_mesh(kang):
                 for i, ri in enumerate(r):
                     b = sol.flux_density(sol.mesh(ri, zj))
                     assert grid[j, i] == pytest.approx(math.hypot(*b), rel=1e-12)
+
+
+def test_residual_and_jacobian_are_the_energys_derivatives(kang):
+    """The written-out residual and Jacobian equal NGSolve's automatic first and second
+    variations of the energy functional to round-off, at a saturated state away from the
+    solution (1.3 times the one at 1.5 A, where the residual is not small)."""
+    model = build_valve_model(kang, MagneticsSettings(mesh_scale=3.0))
+    sol = solve_current(model, 1.5)
+    problem = fem._PROBLEM[0]
+    state = sol.potential.vec.CreateVector()
+    state.data = 1.3 * sol.potential.vec
+    automatic, written = state.CreateVector(), state.CreateVector()
+    problem.energy.Apply(state, automatic)
+    problem.residual.Apply(state, written)
+    free = np.array(list(problem.fes.FreeDofs()), dtype=bool)
+    a, w = automatic.FV().NumPy()[free], written.FV().NumPy()[free]
+    assert np.max(np.abs(w - a)) <= 1e-12 * np.max(np.abs(a))
+    problem.energy.AssembleLinearization(state)
+    problem.factorise(state)
+    probe = state.CreateVector()
+    probe.FV().NumPy()[:] = np.random.default_rng(1).standard_normal(len(probe))
+    k_auto = (problem.energy.mat * probe).Evaluate().FV().NumPy()
+    k_written = (problem.jacobian.mat * probe).Evaluate().FV().NumPy()
+    assert np.max(np.abs(k_written - k_auto)) <= 1e-12 * np.max(np.abs(k_auto))

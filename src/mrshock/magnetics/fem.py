@@ -21,7 +21,8 @@ Nonlinearity and Newton
 nu(B^2) = H(B)/B is a quadratic B-spline in B^2 (NGSolve ``BSpline``, Schoenberg's shape-keeping
 approximation on dense breakpoints) of the monotone B-H table and its mu0-slope extension
 (:mod:`.materials`). The Jacobian,
-nu I + 2 nu'(B^2) B (x) B, is assembled by NGSolve's automatic linearisation; it is symmetric and,
+nu I + 2 nu'(B^2) B (x) B, is assembled from that formula (NGSolve's automatic linearisation of
+the energy gives the same matrix to round-off, at 1.5 times the cost); it is symmetric and,
 for an increasing H(B), positive definite, since the energy is convex. Newton starts from the
 given guess (zero gives as first step the linear solve with the initial permeability; a sweep in
 current passes on the scaled previous solution, i.e. continuation in current) and is damped by
@@ -186,42 +187,67 @@ CHORD_CONTRACTION = 0.5
 
 
 class _Problem:
-    """What the solves on one mesh share: the space, the energy functional (current densities as
-    parameters) and the Jacobian's sparse Cholesky factorisation (its ordering and symbolic
-    factorisation done once, numerical factorisations on it after)."""
+    """What the solves on one mesh share: the space, the energy functional and its residual and
+    Jacobian forms (current densities as parameters), and the Jacobian's sparse Cholesky
+    factorisation (its ordering and symbolic factorisation done once, numerical ones after).
+
+    The energy E(A) = integral (w(B) - J A) r dr dz is an NGSolve ``Variation`` (evaluated with
+    ``Energy`` for the line search). Its first and second variations are written out rather than
+    left to NGSolve's automatic differentiation of E (which gives the same numbers to round-off,
+    tests/test_magnetics_fem.py, at about 1.5 times the cost):
+
+        R(A; v) = integral (nu(B^2) B . B(v) - J v) r dr dz,
+        K(A; du, v) = integral (nu B(du) . B(v) + 2 nu'(B^2) (B . B(du)) (B . B(v))) r dr dz,
+
+    with B = B(A) and nu' the derivative of the reluctivity spline in B^2.
+    """
 
     def __init__(self, mesh, materials, current_regions, dirichlet, order):
-        from ngsolve import H1, BilinearForm, Parameter, Variation, dx, x
+        from ngsolve import H1, BilinearForm, GridFunction, Parameter, Variation, dx, x
 
         self.mesh_ref = weakref.ref(mesh)
         self.key = _problem_key(materials, current_regions, dirichlet, order)
         self.curves = list(materials.values())  # keeps the ids in the key alive
         self.fes = fes = H1(mesh, order=order, dirichlet=dirichlet)
-        u = fes.TrialFunction()
-        b2 = _flux_density_cf(u) * _flux_density_cf(u)
-        # One energy functional, E(A) = integral (w(B) - J A) r dr dz: NGSolve differentiates it
-        # for the residual (Apply) and the Jacobian (AssembleLinearization) and evaluates it
-        # (Energy) with the same quadrature, so the line search and the residual agree to
-        # round-off.
-        self.form = a = BilinearForm(fes, symmetric=True)
+        u, v = fes.TnT()
+        bu, bv = _flux_density_cf(u), _flux_density_cf(v)
+        self.linearisation = GridFunction(fes)  # where the Jacobian is assembled
+        b_lin = _flux_density_cf(self.linearisation)
+        self.energy = BilinearForm(fes, symmetric=True)
+        self.residual = BilinearForm(fes, symmetric=False)
+        self.jacobian = BilinearForm(fes, symmetric=True)
         groups: dict = {}
         for name, curve in materials.items():
             groups.setdefault(id(curve), (curve, []))[1].append(name)
         for curve, names in groups.values():
-            region = mesh.Materials("|".join(names))
-            density = b2 / (2 * MU0) if curve is None else 0.5 * _reluctivity(curve)[1](b2)
-            a += Variation((density * x).Compile() * dx(definedon=region))
+            on = dx(definedon=mesh.Materials("|".join(names)))
+            if curve is None:
+                self.energy += Variation((bu * bu / (2 * MU0) * x).Compile() * on)
+                self.residual += (bu * bv / MU0 * x).Compile() * on
+                self.jacobian += (bu * bv / MU0 * x).Compile() * on
+                continue
+            nu, w = _reluctivity(curve)
+            nu_b = nu(b_lin * b_lin)
+            slope = 2 * nu.Differentiate()(b_lin * b_lin)
+            self.energy += Variation((0.5 * w(bu * bu) * x).Compile() * on)
+            self.residual += (nu(bu * bu) * (bu * bv) * x).Compile() * on
+            self.jacobian += (
+                (nu_b * (bu * bv) + slope * (b_lin * bu) * (b_lin * bv)) * x
+            ).Compile() * on
         self.current_density = {name: Parameter(0.0) for name in current_regions}
         for name, j in self.current_density.items():
-            a += Variation(-j * u * x * dx(definedon=mesh.Materials(name)))
+            on = dx(definedon=mesh.Materials(name))
+            self.energy += Variation(-j * u * x * on)
+            self.residual += -j * v * x * on
         self.inverse = None
 
     def factorise(self, vec) -> None:
         """Assemble the Jacobian at ``vec`` and factorise it (numerically again on the first
         factorisation's ordering and symbolic factorisation: the sparsity never changes)."""
-        self.form.AssembleLinearization(vec)
+        self.linearisation.vec.data = vec
+        self.jacobian.Assemble()
         if self.inverse is None:
-            self.inverse = self.form.mat.Inverse(self.fes.FreeDofs(), inverse="sparsecholesky")
+            self.inverse = self.jacobian.mat.Inverse(self.fes.FreeDofs(), inverse="sparsecholesky")
         else:
             self.inverse.Update()
 
@@ -309,7 +335,6 @@ def solve(
     problem = _problem(mesh, materials, sorted(current_density), dirichlet, order)
     for name, j in current_density.items():
         problem.current_density[name].Set(float(j))
-    a = problem.form
     gfu = GridFunction(problem.fes)
 
     # NGSolve's task manager starts a thread per core whether or not the core is free, and its
@@ -321,12 +346,12 @@ def solve(
         res = gfu.vec.CreateVector()
         du = gfu.vec.CreateVector()
         u_old = gfu.vec.CreateVector()
-        e_now = a.Energy(gfu.vec)
+        e_now = problem.energy.Energy(gfu.vec)
         previous = decrement = math.inf
         fresh = chord = False  # the Jacobian is this iterate's / a chord step may follow
         factorisations = 0
         for step in range(1, max_steps + 1):
-            a.Apply(gfu.vec, res)
+            problem.residual.Apply(gfu.vec, res)
             if ng.Norm(res) == 0.0:  # no current and A = 0: solved exactly
                 decrement = 0.0
                 break
@@ -349,7 +374,7 @@ def solve(
             alpha = 1.0
             while True:
                 gfu.vec.data = u_old - alpha * du
-                e_new = a.Energy(gfu.vec)
+                e_new = problem.energy.Energy(gfu.vec)
                 if e_new <= e_now - 1e-4 * alpha * decrement + 1e-13 * scale or alpha < 1e-6:
                     break
                 alpha *= 0.5
