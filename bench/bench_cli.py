@@ -1,4 +1,5 @@
-"""Benchmark of command-line start-up: ``curve``, ``check``, ``losses --method handbook``, ``fit``.
+"""Benchmark of command-line start-up: ``curve``, ``check``, ``losses --method handbook``, ``fit``
+(on two synthetic traces, and the README's example on the three 0 A drops of examples/).
 
 Each command runs as its own process, warm (file cache and numba cache filled by a first run),
 best of N, wall and CPU time (user + sys of the child: on a shared machine CPU time is the steadier
@@ -22,7 +23,9 @@ import time
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-AIMS = {"curve": 0.5, "check": 0.5, "losses": 0.5, "fit": 1.5}
+AIMS = {"curve": 0.5, "check": 0.5, "losses": 0.5, "fit": 1.5, "fit-readme": 1.5}
+#: The README's fit example: the three measured-style 0 A drops of examples/.
+EXAMPLES = sorted(str(p) for p in (SRC.parent / "examples").glob("drop_*_0A.csv"))
 
 
 def run(src, args, repeats):
@@ -75,8 +78,25 @@ def main():
             "help": ["--help"],
             "curve": ["curve", "kang2021"],
             "check": ["check", "kang2021"],
-            "losses": ["losses", "kang2021", "--method", "handbook", "--out", f"{tmp}/losses"],
-            "fit": ["fit", *files, "--out", f"{tmp}/fitted.toml"],
+            "losses": [
+                "losses",
+                "kang2021",
+                "--method",
+                "handbook",
+                "--out",
+                f"{tmp}/losses",
+                "--force",
+            ],
+            "fit": ["fit", *files, "--out", f"{tmp}/fitted.toml", "--force"],
+            "fit-readme": [
+                "fit",
+                *EXAMPLES,
+                "--design",
+                "kang2021",
+                "--out",
+                f"{tmp}/ex.toml",
+                "--force",
+            ],
         }
         trees = {"this tree": SRC}
         if opts.baseline_src:
