@@ -53,9 +53,10 @@ def run_cli(src: Path, cache: Path, out: Path, repeats: int) -> tuple[float, flo
     return min(walls[1:]), min(cpus[1:]), json.loads(out.read_text())
 
 
-def compare(ours: dict, theirs: dict) -> float:
-    """Largest relative difference over the numeric columns both JSON outputs have."""
-    worst = 0.0
+def compare(ours: dict, theirs: dict) -> tuple[float, str]:
+    """Largest relative difference over the numeric columns both JSON outputs have (relative to
+    the column's largest magnitude where a value is near zero), and its column."""
+    worst, where = 0.0, ""
     for key, values in theirs.items():
         if key in ours and isinstance(values, list) and values and isinstance(values[0], float):
             a, b = np.asarray(ours[key], float), np.asarray(values, float)
@@ -63,9 +64,11 @@ def compare(ours: dict, theirs: dict) -> float:
             assert np.array_equal(both, np.isfinite(b)), f"{key}: not finite where it was"
             if np.any(both):
                 a, b = a[both], b[both]
-                rel = np.abs(a - b) / np.maximum(np.abs(b), 1e-12 * np.abs(b).max())
-                worst = max(worst, float(np.max(rel)))
-    return worst
+                floor = max(1e-12 * float(np.abs(b).max()), 1e-300)
+                rel = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor)))
+                if rel > worst:
+                    worst, where = rel, key
+    return worst, where
 
 
 def cli_section(trees: dict, repeats: int) -> None:
@@ -101,13 +104,14 @@ def cli_section(trees: dict, repeats: int) -> None:
         print(f"  {load:<22}{cells}{ratio}{AIM:6.1f}")
     print("  (on a shared machine the wall time includes other processes on core 0; CPU does not)")
     if "baseline" in trees:
-        worst = max(
+        worst, where = max(
             compare(results[load, "this tree"][2], results[load, "baseline"][2])
             for load in ("core 1 idle", "busy loop on core 1")
         )
         print(
             f"  largest relative difference of the field values, this tree vs baseline: {worst:.1e}"
         )
+        print(f"  (in {where})")
         assert worst <= 1e-3, f"field values differ by {worst:.3g} (allowed 1e-3)"
 
 
