@@ -301,7 +301,7 @@ def test_continuation_and_cold_start_reach_the_same_solution(kang):
 
 def test_mesh_cache_gives_the_generated_mesh_and_survives_a_bad_file(kang, tmp_path, monkeypatch):
     """The on-disk mesh is the generated one (same elements and regions, points to 1e-15 m, the
-    same mean pole field to 1e-12); a damaged cache file is meshed again, not trusted."""
+    same mean pole field to 1e-12); a damaged or cut cache file is meshed again, not read."""
     monkeypatch.setenv("MRSHOCK_CACHE_DIR", str(tmp_path))
     settings = MagneticsSettings(mesh_scale=3.0)
     fresh = build_valve_model(kang, settings)  # meshes and writes the cache
@@ -313,10 +313,12 @@ def test_mesh_cache_gives_the_generated_mesh_and_survives_a_bad_file(kang, tmp_p
     np.testing.assert_allclose(points[1], points[0], rtol=0, atol=1e-15)
     h = [fem.mean_field_strength(solve_current(m, 1.0), m.pole_names) for m in (fresh, cached)]
     assert h[1] == pytest.approx(h[0], rel=1e-12)
-    saved.write_bytes(b"not a mesh")
-    again = build_valve_model(kang, settings)
-    assert again.mesh.ne == fresh.mesh.ne
-    assert saved.stat().st_size > 1000  # rewritten
+    whole = saved.read_bytes()
+    for damaged in (b"not a mesh", whole[: len(whole) // 2]):  # netgen crashes on a cut file
+        saved.write_bytes(damaged)
+        again = build_valve_model(kang, settings)
+        assert again.mesh.ne == fresh.mesh.ne
+        assert saved.stat().st_size == len(whole)  # rewritten
     no_cache = fem.mesh_rectangles([(0, 1, 0, 1, "air")], {}, BOUNDARIES, 0.5, cache=False)
     assert no_cache.ne > 0 and len(list((tmp_path / "mesh").iterdir())) == 1
 

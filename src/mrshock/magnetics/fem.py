@@ -92,7 +92,7 @@ def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh, cache: bool =
 
     rectangles = [(*map(float, r[:4]), str(r[4])) for r in rectangles]
     path = _mesh_cache_path(rectangles, maxh, boundary_names, global_maxh) if cache else None
-    if path is not None and path.is_file():
+    if path is not None and _intact(path):
         mesh = Mesh(str(path))
         if mesh.ne > 0 and set(mesh.GetMaterials()) == {r[4] for r in rectangles}:
             return mesh
@@ -106,6 +106,21 @@ def mesh_rectangles(rectangles, maxh, boundary_names, global_maxh, cache: bool =
         except (OSError, NgException):  # an unwritable cache: the mesh in memory is still good
             tmp.unlink(missing_ok=True)
     return mesh
+
+
+def _intact(path) -> bool:
+    """Whether ``path`` is a complete gzip file (its CRC and length check out): netgen crashes
+    the process on a truncated mesh file instead of raising."""
+    import gzip
+    import zlib
+
+    try:
+        with gzip.open(path, "rb") as f:
+            while f.read(1 << 20):
+                pass
+    except (OSError, EOFError, zlib.error):
+        return False
+    return True
 
 
 def _mesh_cache_path(rectangles, maxh, boundary_names, global_maxh):
@@ -181,8 +196,8 @@ def _reluctivity(curve: BHCurve):
 #: decrement is at most this fraction of the step before's; otherwise the Jacobian is assembled
 #: and factorised at the current iterate and the step recomputed. A chord step costs about a fifth
 #: of a Newton step (no assembly, no factorisation); on the valve, Newton itself cuts the
-#: decrement by 3-20x per step before its quadratic phase, and 0.5 needed the least work of
-#: 0.1, 0.25 and 0.5 (bench/bench_field_threads.py).
+#: decrement only 3-20x per step before its quadratic phase. For the 7-current sweep of the
+#: Table 1 valve, 0.1, 0.25 and 0.5 needed 30, 29 and 21 Jacobians (main's Newton: 37).
 CHORD_CONTRACTION = 0.5
 
 
