@@ -297,3 +297,85 @@ def test_continuation_and_cold_start_reach_the_same_solution(kang):
     h_warm = fem.mean_field_strength(warm, model.pole_names)
     assert h_warm == pytest.approx(h_cold, rel=1e-6)
     assert warm.newton_steps < cold.newton_steps
+
+
+def test_mesh_cache_gives_the_generated_mesh_and_survives_a_bad_file(kang, tmp_path, monkeypatch):
+    """The on-disk mesh is the generated one (same elements and regions, points to 1e-15 m, the
+    same mean pole field to 1e-12); a damaged or cut cache file is meshed again, not read."""
+    monkeypatch.setenv("MRSHOCK_CACHE_DIR", str(tmp_path))
+    settings = MagneticsSettings(mesh_scale=3.0)
+    fresh = build_valve_model(kang, settings)  # meshes and writes the cache
+    (saved,) = (tmp_path / "mesh").glob("*.vol.gz")
+    cached = build_valve_model(kang, settings)  # reads it
+    assert cached.mesh.ne == fresh.mesh.ne
+    assert cached.mesh.GetMaterials() == fresh.mesh.GetMaterials()
+    points = [np.array([v.point for v in m.mesh.vertices]) for m in (fresh, cached)]
+    np.testing.assert_allclose(points[1], points[0], rtol=0, atol=1e-15)
+    h = [fem.mean_field_strength(solve_current(m, 1.0), m.pole_names) for m in (fresh, cached)]
+    assert h[1] == pytest.approx(h[0], rel=1e-12)
+    whole = saved.read_bytes()
+    for damaged in (b"not a mesh", whole[: len(whole) // 2]):  # netgen crashes on a cut file
+        saved.write_bytes(damaged)
+        again = build_valve_model(kang, settings)
+        assert again.mesh.ne == fresh.mesh.ne
+        assert saved.stat().st_size == len(whole)  # rewritten
+    no_cache = fem.mesh_rectangles([(0, 1, 0, 1, "air")], {}, BOUNDARIES, 0.5, cache=False)
+    assert no_cache.ne > 0 and len(list((tmp_path / "mesh").iterdir())) == 1
+
+
+def test_chord_steps_reach_the_newton_solution_with_fewer_factorisations(kang, monkeypatch):
+    """Chord steps (the factorised Jacobian kept while the decrement halves) converge to the
+    solution of plain Newton (a fresh Jacobian every step) to 1e-6 in every reported field
+    quantity, with fewer factorisations than steps."""
+    model = build_valve_model(kang, MagneticsSettings(mesh_scale=3.0))
+    sol = {}
+    for contraction in (0.0, fem.CHORD_CONTRACTION):  # 0: no chord step is ever good enough
+        monkeypatch.setattr(fem, "CHORD_CONTRACTION", contraction)
+        sol[contraction] = solve_current(model, 1.5)
+    newton, chord = sol[0.0], sol[fem.CHORD_CONTRACTION]
+    assert newton.factorisations == newton.newton_steps
+    assert chord.factorisations < chord.newton_steps
+    for quantity in (fem.mean_field_strength, fem.mean_flux_density):
+        assert quantity(chord, model.pole_names) == pytest.approx(
+            quantity(newton, model.pole_names), rel=1e-6
+        )
+    assert fem.stored_energy(chord) == pytest.approx(fem.stored_energy(newton), rel=1e-6)
+
+
+def test_flux_density_samples_follow_the_solution_and_the_mesh(kang):
+    """Sampling keeps the located points of the last grid: samples of a second solution, and on a
+    second mesh, are still each one's own |B| at each point."""
+    r, z = np.linspace(5e-3, 15e-3, 4), np.linspace(-5e-3, 5e-3, 3)
+    for scale in (3.0, 2.5):
+        model = build_valve_model(kang, MagneticsSettings(mesh_scale=scale))
+        for current in (0.5, 1.5):
+            sol = solve_current(model, current)
+            grid = fem.sample_flux_density(sol, r, z)
+            for j, zj in enumerate(z):
+                for i, ri in enumerate(r):
+                    b = sol.flux_density(sol.mesh(ri, zj))
+                    assert grid[j, i] == pytest.approx(math.hypot(*b), rel=1e-12)
+
+
+def test_residual_and_jacobian_are_the_energys_derivatives(kang):
+    """The written-out residual and Jacobian equal NGSolve's automatic first and second
+    variations of the energy functional to round-off, at a saturated state away from the
+    solution (1.3 times the one at 1.5 A, where the residual is not small)."""
+    model = build_valve_model(kang, MagneticsSettings(mesh_scale=3.0))
+    sol = solve_current(model, 1.5)
+    problem = fem._PROBLEM[0]
+    state = sol.potential.vec.CreateVector()
+    state.data = 1.3 * sol.potential.vec
+    automatic, written = state.CreateVector(), state.CreateVector()
+    problem.energy.Apply(state, automatic)
+    problem.residual.Apply(state, written)
+    free = np.array(list(problem.fes.FreeDofs()), dtype=bool)
+    a, w = automatic.FV().NumPy()[free], written.FV().NumPy()[free]
+    assert np.max(np.abs(w - a)) <= 1e-12 * np.max(np.abs(a))
+    problem.energy.AssembleLinearization(state)
+    problem.factorise(state)
+    probe = state.CreateVector()
+    probe.FV().NumPy()[:] = np.random.default_rng(1).standard_normal(len(probe))
+    k_auto = (problem.energy.mat * probe).Evaluate().FV().NumPy()
+    k_written = (problem.jacobian.mat * probe).Evaluate().FV().NumPy()
+    assert np.max(np.abs(k_written - k_auto)) <= 1e-12 * np.max(np.abs(k_auto))
