@@ -157,6 +157,11 @@ def _install_locator():
     return MrshockCacheLocator
 
 
+def is_compiled(kernel) -> bool:
+    """Whether :func:`compile_kernel` has already compiled (or loaded) ``kernel`` in this process."""
+    return (kernel.__module__, kernel.__qualname__) in _COMPILED
+
+
 def compile_kernel(kernel, **options):
     """numba.njit(kernel, **options) with the marked functions registered and a hash-keyed cache.
 
