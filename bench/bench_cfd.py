@@ -28,12 +28,11 @@ from pathlib import Path
 import numpy as np
 
 import mrshock
-from mrshock.cfd import loss_coefficients
-from mrshock.cfd.analytic import annular_poiseuille_gradient
+from mrshock.cfd import run_loss_cases
 from mrshock.cfd.annulus import friction_factor_reynolds, run_annulus
-from mrshock.cfd.handbook import handbook_path, recoil_valve_terms
-from mrshock.hydraulics import loss_coefficients as core_coefficients
-from mrshock.hydraulics import orifice_loss_coefficient_eq37
+from mrshock.hydraulics import orifice_loss_coefficient_eq37, valve_coefficients
+from mrshock.losses.analytic import annular_poiseuille_gradient
+from mrshock.losses.handbook import handbook_path, recoil_valve_terms
 
 PAPER = {
     "entry_length [mm]": 85.0,
@@ -44,6 +43,12 @@ PAPER = {
     "Q_b [L/s]": 1.508,
 }
 failures = []
+
+
+def one_case(design, velocity, mode, method, case_dir=None, **options):
+    """One operating point through :func:`mrshock.cfd.run_loss_cases`."""
+    dirs = None if case_dir is None else [case_dir]
+    return run_loss_cases(design, [(mode, velocity)], method, dirs, **options)[0]
 
 
 def check(name, ok, detail):
@@ -66,13 +71,13 @@ def main() -> int:
     print(f"bench_cfd: cases in {root}")
 
     t = time.perf_counter()
-    hb_c = loss_coefficients(d, 2.5, "compression", method="handbook")
+    hb_c = one_case(d, 2.5, "compression", "handbook")
     t_first = time.perf_counter() - t
     t = time.perf_counter()
     for _ in range(200):
-        hb_c = loss_coefficients(d, 2.5, "compression", method="handbook")
+        hb_c = one_case(d, 2.5, "compression", "handbook")
     t_hb = (time.perf_counter() - t) / 200
-    hb_r = loss_coefficients(d, 1.33, "rebound", method="handbook")
+    hb_r = one_case(d, 1.33, "rebound", "handbook")
     print(
         f"handbook estimate: {t_hb * 1e3:.3f} ms per call "
         f"(the first {t_first * 1e3:.0f} ms: imports fluids and scipy)"
@@ -105,7 +110,7 @@ def main() -> int:
 
     print("compression, 2.5 m/s, default mesh:")
     t = time.perf_counter()
-    c = loss_coefficients(d, 2.5, "compression", method="cfd", case_dir=root / "compression")
+    c = one_case(d, 2.5, "compression", "cfd", case_dir=root / "compression")
     t_c = time.perf_counter() - t
     k_c = c.loss_coefficients["losses.orifice_compression"]
     print(
@@ -122,7 +127,7 @@ def main() -> int:
     k_static = float(
         orifice_loss_coefficient_eq37(
             c.pressure_drop + c.outlet_mixed_pressure,
-            core_coefficients(d)["C1"],
+            valve_coefficients(d)["C1"],
             c.orifice_flow,
             g.orifice_diameter,
             g.orifice_gap,
@@ -137,7 +142,7 @@ def main() -> int:
         k_line = float(
             orifice_loss_coefficient_eq37(
                 p1 - p2,
-                core_coefficients(d)["C1"],
+                valve_coefficients(d)["C1"],
                 c.orifice_flow,
                 g.orifice_diameter,
                 g.orifice_gap,
@@ -149,8 +154,8 @@ def main() -> int:
             f"after the valve (in the jet): sum k_o,c {k_line:.3f}"
         )
     print(f"  converged {c.converged}")
-    turb = loss_coefficients(
-        d, 2.5, "compression", method="cfd", case_dir=root / "turbulent-gap", laminar_gaps=False
+    turb = one_case(
+        d, 2.5, "compression", "cfd", case_dir=root / "turbulent-gap", laminar_gaps=False
     )
     print(
         "  with k-epsilon in the gap too (no laminar zone): sum k_o,c "
@@ -205,7 +210,7 @@ def main() -> int:
 
     print("rebound, 1.33 m/s, default mesh:")
     t = time.perf_counter()
-    r = loss_coefficients(d, 1.33, "rebound", method="cfd", case_dir=root / "rebound")
+    r = one_case(d, 1.33, "rebound", "cfd", case_dir=root / "rebound")
     t_r = time.perf_counter() - t
     print(
         f"  {r.cells} cells, {t_r:.1f} s, residuals "
@@ -237,11 +242,11 @@ def main() -> int:
     k_plain_b = r.loss_coefficients["losses.bypass_rebound"]
     for lift in lifts:
         t = time.perf_counter()
-        rv = loss_coefficients(
+        rv = one_case(
             d,
             1.33,
             "rebound",
-            method="cfd",
+            "cfd",
             case_dir=root / f"recoil{lift * 1e6:.0f}",
             recoil_valve_lift=lift,
         )
@@ -274,11 +279,11 @@ def main() -> int:
         if (qa - target) * (qb - target) <= 0:
             lift_paper = a + (target - qa) * (b - a) / (qb - qa)
             print(f"  the paper's split needs a lift of about {lift_paper * 1e3:.2f} mm")
-    seated = loss_coefficients(
+    seated = one_case(
         d,
         2.5,
         "compression",
-        method="cfd",
+        "cfd",
         case_dir=root / "compression-seated",
         recoil_valve_lift=lifts[0],
     )
@@ -292,8 +297,8 @@ def main() -> int:
     ks, times = [], []
     for n in (12, 18, 27):
         t = time.perf_counter()
-        m = loss_coefficients(
-            d, 2.5, "compression", method="cfd", case_dir=root / f"mesh{n}", cells_across_gap=n
+        m = one_case(
+            d, 2.5, "compression", "cfd", case_dir=root / f"mesh{n}", cells_across_gap=n
         )
         times.append(time.perf_counter() - t)
         ks.append(m.loss_coefficients["losses.orifice_compression"])

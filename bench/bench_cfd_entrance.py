@@ -25,12 +25,12 @@ import numpy as np
 import mrshock
 from bench_cfd import check, failures  # the same checked-output helper
 from mrshock.cfd.annulus import run_annulus_entrance
-from mrshock.cfd.handbook import (
+from mrshock.hydraulics import friction_factor_reynolds_eq12
+from mrshock.losses.handbook import (
     SHAH_K_INFINITY_PLATES,
     entry_length_chen,
     incremental_pressure_drop_shah,
 )
-from mrshock.hydraulics import friction_factor_reynolds_eq12
 
 MESHES = (10, 15, 22, 33)
 U, NU, LENGTH = 18.94, 0.290 / 3510, 0.200

@@ -98,7 +98,7 @@ def designs(draw):
         from hypothesis import assume
 
         assume(False)
-    c4 = mrshock.loss_coefficients(design)["C4"]
+    c4 = mrshock.valve_coefficients(design)["C4"]
     from hypothesis import assume
 
     assume(c4 > 0 and math.isfinite(c4))

@@ -15,13 +15,13 @@ import pytest
 import mrshock
 from mrshock.cfd import foam
 from mrshock.cfd.annulus import run_annulus_entrance
-from mrshock.cfd.handbook import (
+from mrshock.errors import GeometryError, InputError
+from mrshock.hydraulics import friction_factor_reynolds_eq12
+from mrshock.losses.handbook import (
     SHAH_K_INFINITY_PLATES,
     entry_length_chen,
     incremental_pressure_drop_shah,
 )
-from mrshock.errors import GeometryError, InputError
-from mrshock.hydraulics import friction_factor_reynolds_eq12
 
 HAVE_OPENFOAM = foam.missing() is None
 needs_openfoam = pytest.mark.skipif(not HAVE_OPENFOAM, reason=str(foam.missing()))

@@ -9,15 +9,17 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import mrshock
-from mrshock.cfd import cfd_settings, loss_coefficients, updated_design
-from mrshock.cfd.analytic import (
+from mrshock.cfd import cfd_settings, run_loss_cases, updated_design
+from mrshock.cfd.mesh import valve_geometry
+from mrshock.errors import DesignError, GeometryError, InputError, UnitError
+from mrshock.hydraulics import friction_factor_reynolds_eq12
+from mrshock.losses.analytic import (
     annular_couette_flow,
     annular_couette_profile,
     annular_poiseuille_gradient,
     annular_poiseuille_profile,
 )
-from mrshock.cfd.case import valve_geometry
-from mrshock.cfd.handbook import (
+from mrshock.losses.handbook import (
     SHAH_K_INFINITY_PLATES,
     expansion_loss_nonuniform,
     incremental_pressure_drop_shah,
@@ -26,8 +28,6 @@ from mrshock.cfd.handbook import (
     recoil_valve_terms,
     shah_apparent_friction_reynolds,
 )
-from mrshock.errors import DesignError, GeometryError, InputError, UnitError
-from mrshock.hydraulics import friction_factor_reynolds_eq12
 
 DESIGN = mrshock.designs.kang2021()
 
@@ -75,12 +75,12 @@ def test_expansion_uniform_profile_is_borda_carnot(sigma):
 
 
 def test_handbook_terms_and_flows():
-    comp = loss_coefficients(DESIGN, 2.5, "compression", method="handbook")
+    comp = run_loss_cases(DESIGN, [("compression", 2.5)], "handbook")[0]
     o = comp.paths["orifice"]
     assert set(o.terms) == {"contraction", "developing", "expansion"}
     assert all(t > 0 for t in o.terms.values())
     assert o.gap_reynolds == pytest.approx(mrshock.reynolds_number(DESIGN, 2.5), rel=1e-9)
-    reb = loss_coefficients(DESIGN, 1.33, "rebound", method="handbook")
+    reb = run_loss_cases(DESIGN, [("rebound", 1.33)], "handbook")[0]
     # the paper's bypass (14.25) has the recoil valve in its path; the annulus alone is far less
     assert reb.loss_coefficients["losses.bypass_rebound"] < 14.25
     q = sum(p.flow_rate for p in reb.paths.values())
@@ -96,7 +96,7 @@ def test_handbook_terms_against_their_sources_written_out():
     f Re; the momentum balance 1 - 2 beta_m sigma + sigma^2 with beta_m of the exact annular
     Poiseuille profile integrated here."""
     g, f = DESIGN.geometry, DESIGN.fluid
-    o = loss_coefficients(DESIGN, 2.5, "compression", method="handbook").paths["orifice"]
+    o = run_loss_cases(DESIGN, [("compression", 2.5)], "handbook")[0].paths["orifice"]
     nu = f.plastic_viscosity / f.density
     a1 = math.pi / 4 * g.strut_inner_diameter**2
     q = a1 * 2.5
@@ -127,14 +127,14 @@ def test_handbook_terms_against_their_sources_written_out():
 )
 def test_handbook_compression_matches_the_paper():
     """Table 1's Sum k_o,c = 2.779 (Fluent) within 5 %."""
-    comp = loss_coefficients(DESIGN, 2.5, "compression", method="handbook")
+    comp = run_loss_cases(DESIGN, [("compression", 2.5)], "handbook")[0]
     assert comp.loss_coefficients["losses.orifice_compression"] == pytest.approx(2.779, rel=0.05)
 
 
 @pytest.mark.xfail(strict=True, reason="handbook 2.839 against the paper's Fluent 3.233 (-12.2 %)")
 def test_handbook_rebound_orifice_matches_the_paper():
     """§3.3's rebound orifice Sum k_o,r = 3.233 (Fluent, 1.33 m/s) within 5 %."""
-    reb = loss_coefficients(DESIGN, 1.33, "rebound", method="handbook")
+    reb = run_loss_cases(DESIGN, [("rebound", 1.33)], "handbook")[0]
     assert reb.loss_coefficients["losses.orifice_rebound"] == pytest.approx(3.233, rel=0.05)
 
 
@@ -143,7 +143,7 @@ def test_handbook_counts_the_exit_kinetic_energy_once():
     kinetic-energy excess alpha - 1; the expansion term is the total-pressure (Borda-Carnot,
     non-uniform) loss less that excess, so that the terms add up to the Eq 37 total."""
     g = DESIGN.geometry
-    o = loss_coefficients(DESIGN, 2.5, "compression", method="handbook").paths["orifice"]
+    o = run_loss_cases(DESIGN, [("compression", 2.5)], "handbook")[0].paths["orifice"]
     ri, ro = (g.orifice_diameter - g.orifice_gap) / 2, (g.orifice_diameter + g.orifice_gap) / 2
     alpha, beta = profile_energy_momentum_factors(ri, ro)
     total_pressure_loss = expansion_loss_nonuniform(o.area_ratio, alpha, beta)
@@ -152,11 +152,11 @@ def test_handbook_counts_the_exit_kinetic_energy_once():
 
 def test_bad_inputs():
     with pytest.raises(InputError, match="method"):
-        loss_coefficients(DESIGN, 2.5, method="fluent")
+        run_loss_cases(DESIGN, [("compression", 2.5)], "fluent")
     with pytest.raises(InputError, match="mode"):
-        loss_coefficients(DESIGN, 2.5, mode="sideways", method="handbook")
+        run_loss_cases(DESIGN, [("sideways", 2.5)], "handbook")
     with pytest.raises(InputError, match="stroke_velocity"):
-        loss_coefficients(DESIGN, float("nan"), method="handbook")
+        run_loss_cases(DESIGN, [("compression", float("nan"))], "handbook")
 
 
 def _with_cfd(section):
@@ -206,7 +206,7 @@ def test_cli_handbook_writes_design(tmp_path):
     )
     assert code in (0, None)
     new = mrshock.load_design(out)
-    hb = loss_coefficients(DESIGN, 2.5, "compression", method="handbook")
+    hb = run_loss_cases(DESIGN, [("compression", 2.5)], "handbook")[0]
     assert new.losses.orifice_compression == pytest.approx(hb.paths["orifice"].total, rel=1e-9)
     assert (tmp_path / "o" / "losses.json").exists()
     assert main(["losses", "kang2021", "--method", "ansys"]) == 2
@@ -233,10 +233,10 @@ def test_recoil_valve_terms_scale_with_lift(lift, factor, flow):
 
 
 def test_handbook_bypass_adds_the_recoil_valve_only_when_drawn():
-    plain = loss_coefficients(DESIGN, 1.33, "rebound", method="handbook")
-    drawn = loss_coefficients(
-        _with_cfd({"recoil_valve_lift": "1 mm"}), 1.33, "rebound", method="handbook"
-    )
+    plain = run_loss_cases(DESIGN, [("rebound", 1.33)], "handbook")[0]
+    drawn = run_loss_cases(
+        _with_cfd({"recoil_valve_lift": "1 mm"}), [("rebound", 1.33)], "handbook"
+    )[0]
     extra = set(drawn.paths["bypass"].terms) - set(plain.paths["bypass"].terms)
     assert extra == {"recoil turn", "recoil slot", "recoil exit"}
     assert drawn.paths["orifice"].terms == plain.paths["orifice"].terms

@@ -12,12 +12,11 @@ import numpy as np
 import pytest
 
 import mrshock
-from mrshock.cfd import CfdRunError, OpenFOAMNotFoundError, foam, loss_coefficients, updated_design
-from mrshock.cfd.analytic import annular_couette_profile, annular_poiseuille_gradient
+from mrshock.cfd import CfdRunError, OpenFOAMNotFoundError, foam, run_loss_cases, updated_design
 from mrshock.cfd.annulus import friction_factor_reynolds, run_annulus
 from mrshock.errors import GeometryError
-from mrshock.hydraulics import friction_factor_reynolds_eq12
-from mrshock.hydraulics import loss_coefficients as core_coefficients
+from mrshock.hydraulics import friction_factor_reynolds_eq12, valve_coefficients
+from mrshock.losses.analytic import annular_couette_profile, annular_poiseuille_gradient
 
 HAVE_OPENFOAM = foam.missing() is None
 needs_openfoam = pytest.mark.skipif(not HAVE_OPENFOAM, reason=str(foam.missing()))
@@ -66,14 +65,12 @@ def test_annular_couette_profile(tmp_path):
 
 @needs_openfoam
 def test_compression_coarse(tmp_path):
-    r = loss_coefficients(
-        DESIGN, 2.5, "compression", method="cfd", case_dir=tmp_path / "c", **COARSE
-    )
+    (r,) = run_loss_cases(DESIGN, [("compression", 2.5)], "cfd", [tmp_path / "c"], **COARSE)
     q = math.pi / 4 * G.strut_inner_diameter**2 * 2.5
     assert r.flow_rate == pytest.approx(q, rel=1e-9)
     assert r.orifice_flow == pytest.approx(q, rel=0.01)  # mass conservation through the gap
     assert r.bypass_flow == 0.0
-    c1 = core_coefficients(DESIGN)["C1"]
+    c1 = valve_coefficients(DESIGN)["C1"]
     assert r.pressure_drop > c1 * q  # minor losses add to the viscous loss
     k = r.loss_coefficients["losses.orifice_compression"]
     # k is Eq 37 of the CFD's pressure drop and orifice flow (written out here from the paper)
@@ -118,14 +115,14 @@ def eq37(pressure_drop, orifice_flow):
 def converged_compression(tmp_path_factory):
     """Compression at 2.5 m/s on a 12-cell mesh run to convergence (25 s alone, minutes on a
     shared machine)."""
-    return loss_coefficients(
+    (result,) = run_loss_cases(
         DESIGN,
-        2.5,
-        "compression",
-        method="cfd",
-        case_dir=tmp_path_factory.mktemp("cfd") / "c",
+        [("compression", 2.5)],
+        "cfd",
+        [tmp_path_factory.mktemp("cfd") / "c"],
         cells_across_gap=12,
     )
+    return result
 
 
 @needs_openfoam
@@ -156,7 +153,7 @@ def test_compression_loss_terms_against_handbook_physics(converged_compression):
     """
     import fluids.fittings as ff
 
-    from mrshock.cfd.handbook import (
+    from mrshock.losses.handbook import (
         expansion_loss_nonuniform,
         incremental_pressure_drop_shah,
         profile_energy_momentum_factors,
@@ -185,7 +182,7 @@ def test_compression_loss_terms_against_handbook_physics(converged_compression):
 
 @needs_openfoam
 def test_rebound_coarse_flow_split(tmp_path):
-    r = loss_coefficients(DESIGN, -1.33, "rebound", method="cfd", case_dir=tmp_path / "r", **COARSE)
+    (r,) = run_loss_cases(DESIGN, [("rebound", -1.33)], "cfd", [tmp_path / "r"], **COARSE)
     q = math.pi / 4 * G.strut_inner_diameter**2 * 1.33
     assert r.orifice_flow + r.bypass_flow == pytest.approx(q, rel=0.01)
     # each path carries less than fully developed viscous flow alone at the same pressure drop
@@ -217,19 +214,11 @@ def test_recoil_valve_restricts_the_bypass_as_the_handbook_says(tmp_path):
     pressure drop, and the bypass loss coefficient grows by the handbook's turn + radial slot +
     exit jet (:func:`recoil_valve_terms`, at the CFD's bypass flow) within 25 % (the turn into
     the slot is a pipe miter bend in the handbook)."""
-    from mrshock.cfd.handbook import recoil_valve_terms
+    from mrshock.losses.handbook import recoil_valve_terms
 
-    plain = loss_coefficients(
-        DESIGN, 1.33, "rebound", method="cfd", case_dir=tmp_path / "p", **COARSE
-    )
-    valve = loss_coefficients(
-        DESIGN,
-        1.33,
-        "rebound",
-        method="cfd",
-        case_dir=tmp_path / "v",
-        recoil_valve_lift=1e-3,
-        **COARSE,
+    (plain,) = run_loss_cases(DESIGN, [("rebound", 1.33)], "cfd", [tmp_path / "p"], **COARSE)
+    (valve,) = run_loss_cases(
+        DESIGN, [("rebound", 1.33)], "cfd", [tmp_path / "v"], recoil_valve_lift=1e-3, **COARSE
     )
     q = math.pi / 4 * G.strut_inner_diameter**2 * 1.33
     assert valve.orifice_flow + valve.bypass_flow == pytest.approx(q, rel=0.01)
@@ -244,19 +233,20 @@ def test_recoil_valve_restricts_the_bypass_as_the_handbook_says(tmp_path):
 def test_unmeshable_gap_is_a_geometry_error(tmp_path):
     thin = dataclasses.replace(DESIGN, settings={"cfd": {"axis_radius": "20.6 mm"}})
     with pytest.raises(GeometryError, match="cfd.axis_radius"):
-        loss_coefficients(thin, 2.5, method="cfd", case_dir=tmp_path / "x")
+        run_loss_cases(thin, [("compression", 2.5)], "cfd", [tmp_path / "x"])
     narrow = DESIGN.updated({"geometry.bypass_diameter": 0.0540})
     with pytest.raises(GeometryError, match="bypass"):
-        loss_coefficients(narrow, 1.33, "rebound", method="cfd", case_dir=tmp_path / "y")
+        run_loss_cases(narrow, [("rebound", 1.33)], "cfd", [tmp_path / "y"])
 
 
 def test_missing_openfoam_is_a_clear_error(tmp_path, monkeypatch):
     monkeypatch.setenv("PATH", str(tmp_path))
     with pytest.raises(OpenFOAMNotFoundError, match="blockMesh"):
-        loss_coefficients(DESIGN, 2.5, method="cfd", case_dir=tmp_path / "c")
+        run_loss_cases(DESIGN, [("compression", 2.5)], "cfd", [tmp_path / "c"])
     # issue 15: a missing solver is not bad input (not a ValueError): the CLI exits 1, not 2
-    err = OpenFOAMNotFoundError("a", "b", "c")
-    assert isinstance(err, mrshock.SolverError) and not isinstance(err, ValueError)
+    # issue 15: neither is an OpenFOAM run that failed
+    for err in (OpenFOAMNotFoundError("a", "b", "c"), CfdRunError("a", "b", "c")):
+        assert isinstance(err, mrshock.SolverError) and not isinstance(err, ValueError)
 
 
 @needs_openfoam
@@ -321,7 +311,7 @@ def test_settling_stops_when_pressure_and_flow_are_steady():
     """Settled at the first iteration where both monitored series have varied by less than the
     tolerance over the window: a decaying oscillation p = 100 (1 + 0.01 e^{-i/50} sin i)
     (flow steady) settles where 0.02 e^{-(i-w)/50} ~ 1e-4, i.e. near i = w + 50 ln 200."""
-    from mrshock.cfd.valve import Settling
+    from mrshock.cfd.foam import Settling
 
     i = np.arange(1, 1001)
     p = 100 * (1 + 0.01 * np.exp(-i / 50) * np.sin(i))

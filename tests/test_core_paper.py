@@ -45,7 +45,7 @@ def test_eq12_limits():
 
 def test_coefficients_by_hand(kang):
     """C1..C5 of Table 1, each written out by hand from Eq 10, 11, 20, 22, 23."""
-    c = mrshock.loss_coefficients(kang)
+    c = mrshock.valve_coefficients(kang)
     fre = 95.9799  # Eq 12 for kappa = 0.89394
     assert c["C1"] == pytest.approx(fre / 8 * MU * L / (math.pi * D_O * T_O**3), rel=1e-5)
     assert c["C1"] == pytest.approx(2.2377e8, rel=1e-4)
@@ -161,10 +161,10 @@ def test_yang_c_against_exact_bingham_slit():
 @pytest.mark.parametrize("velocity", [-0.8, -1.33, -2.0])
 def test_eq24_as_printed_equals_the_stable_form(kang, current, velocity):
     """Eq 24 written with a_1, a_2 (Eq 26, 27) gives the orifice flow the model reports."""
-    from mrshock.hydraulics import loss_coefficients
+    from mrshock.hydraulics import valve_coefficients
     from mrshock.valve import rebound_a1_eq26, rebound_a2_eq27
 
-    c = loss_coefficients(kang)
+    c = valve_coefficients(kang)
     q = math.pi / 4 * D1**2 * velocity
     tau = float(kang.yield_stress_at_current(current))
     a1 = rebound_a1_eq26(c["C1"], c["C3"], c["C4"], c["C5"], q)
@@ -201,7 +201,7 @@ def test_eq37_eq38_invert_the_minor_loss_model(kang):
     hydraulic part): compression at 2.5 m/s, and each rebound path at the paper's CFD split."""
     from mrshock.hydraulics import bypass_loss_coefficient_eq38, orifice_loss_coefficient_eq37
 
-    c = mrshock.loss_coefficients(kang)
+    c = mrshock.valve_coefficients(kang)
     q = math.pi / 4 * D1**2 * 2.5
     dp = c["C1"] * q + c["C2"] * q**2
     assert orifice_loss_coefficient_eq37(dp, c["C1"], q, D_O, T_O, RHO) == pytest.approx(2.779)

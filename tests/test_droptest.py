@@ -244,7 +244,7 @@ def test_linear_spring_damper_against_analytic(design, rig):
         top_stop_stiffness=1e7,
         top_stop_damping=0.0,
     )
-    c = area1**2 * mrshock.loss_coefficients(lin)["C1"]
+    c = area1**2 * mrshock.valve_coefficients(lin)["C1"]
     kt = r_lin.tire_stiffness
     p0 = r_lin.charge_pressure + r_lin.atmospheric_pressure
     kg = r_lin.polytropic_exponent * p0 * area2**2 / r_lin.gas_volume

@@ -8,8 +8,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mrshock.cfd.analytic import annular_poiseuille_profile
-from mrshock.cfd.handbook import profile_energy_momentum_factors
+from mrshock.losses.analytic import annular_poiseuille_profile
+from mrshock.losses.handbook import profile_energy_momentum_factors
 
 
 @settings(max_examples=40, deadline=None)

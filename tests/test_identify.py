@@ -222,14 +222,14 @@ def test_default_parameters_add_k_oc_where_the_minor_loss_matters(kang, truth_de
     """k_oc joins mu and tau_0 where the minor loss C2 Q^2 (Eq 11) is at least 10 % of the
     model's pressure drop at the peak compression speed: at 2.39 m/s it is (about half), at
     0.15 m/s (about 5 %) it is not."""
-    from mrshock.hydraulics import loss_coefficients
+    from mrshock.hydraulics import valve_coefficients
     from mrshock.identification import MINOR_LOSS_SHARE, default_parameters
 
     fast = _traces(truth_design, Noise())[2:]
     slow = [synthetic_trace(truth_design, StrokeHistory(0.15), duration=0.6)]
     for trs, peak in ((fast, 2.39), (slow, 0.15)):
         q = np.pi / 4 * kang.geometry.strut_inner_diameter**2 * peak
-        share = loss_coefficients(kang)["C2"] * q * q / mrshock.pressure_drop(kang, peak, 0.0)
+        share = valve_coefficients(kang)["C2"] * q * q / mrshock.pressure_drop(kang, peak, 0.0)
         names, why = default_parameters(kang, trs)
         assert ("k_oc" in names) == (share >= MINOR_LOSS_SHARE), why
     assert default_parameters(kang, fast)[0] == ["mu", "tau0", "k_oc"]

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mrshock.cfd.handbook import handbook_loss_coefficients
-from mrshock.design import design_from_dict, design_to_dict, handbook_losses
+from mrshock.design import design_from_dict, design_to_dict
 from mrshock.errors import DesignError
+from mrshock.losses.handbook import handbook_loss_coefficients, handbook_losses
 from mrshock.valve import flow_split
 
 

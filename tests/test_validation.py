@@ -321,7 +321,7 @@ def test_builtin_names_and_paths_are_designs(kang, tmp_path):
         assert mrshock.controllable_force(spec, 2.0, 1.5) == mrshock.controllable_force(
             kang, 2.0, 1.5
         )
-        assert mrshock.loss_coefficients(spec) == mrshock.loss_coefficients(kang)
+        assert mrshock.valve_coefficients(spec) == mrshock.valve_coefficients(kang)
         assert mrshock.reynolds_number(spec, 2.0) == mrshock.reynolds_number(kang, 2.0)
 
 

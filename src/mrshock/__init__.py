@@ -20,7 +20,8 @@ from .errors import (
     UnitError,
 )
 from .field import field_strength
-from .hydraulics import entry_length, loss_coefficients, reynolds_number
+from .hydraulics import entry_length, reynolds_number, valve_coefficients
+from .losses import handbook as _handbook  # noqa: F401  (registers [losses] kind = "handbook")
 from .valve import (
     compression_forces,
     controllable_force,
@@ -86,7 +87,6 @@ __all__ = [
     "identify",
     "load_design",
     "load_rig",
-    "loss_coefficients",
     "measure",
     "pneumatic_force",
     "pressure_drop",
@@ -96,4 +96,5 @@ __all__ = [
     "simulate_drop",
     "simulate_drops",
     "sweep",
+    "valve_coefficients",
 ]

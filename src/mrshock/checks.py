@@ -19,8 +19,8 @@ from .hydraulics import (
     LAMINAR_REYNOLDS_LIMIT,
     entry_length,
     friction_factor_reynolds_eq12,
-    loss_coefficients,
     reynolds_number,
+    valve_coefficients,
 )
 from .inputs import finite_array
 from .valve import bypass_yield_drop, orifice_yield_drop
@@ -49,7 +49,7 @@ def block_up_velocity(design, current) -> float:
     bypass yield drop). Returns 0.0 where the orifice never blocks (D <= 0).
     """
     g, f = design.geometry, design.fluid
-    c = loss_coefficients(design)
+    c = valve_coefficients(design)
     tau = float(design.yield_stress_at_current(current))
     d = orifice_yield_drop(
         tau, f.initial_yield_stress, g.orifice_gap, g.pole_length_sum, g.valve_length
@@ -311,7 +311,7 @@ def _model_checks(design, max_stroke_velocity, max_current):
         )
     )
 
-    c = loss_coefficients(design)
+    c = valve_coefficients(design)
     if c["C4"] <= 0:
         add(
             Finding(

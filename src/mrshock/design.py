@@ -18,7 +18,7 @@ import numpy as np
 
 from .bounds import bound_for, check_curve, check_hard, has_bound
 from .curves import Curve, PolynomialCurve, TableCurve, validate_curve
-from .errors import DesignError, SolverError
+from .errors import DesignError
 from .field import GEOMETRIC_KINDS, GeometricField
 from .fluid import REFERENCE_TEMPERATURE, FluidTemperature, MRFluid
 from .geometry import LENGTH_FIELDS, Coil, Geometry
@@ -42,6 +42,11 @@ RIG_SECTIONS = ("masses", "gas", "strut", "tire")
 
 #: How a design's loss coefficients are given: as numbers, or computed by the handbook estimate.
 LOSS_KINDS = ("numbers", "handbook")
+#: The computed loss kinds: kind -> function(Design) -> LossCoefficients with the numbers filled
+#: in. The handbook estimate (:func:`mrshock.losses.handbook.handbook_losses`) registers itself
+#: here when imported (``import mrshock`` imports it): it evaluates the valve model, a layer
+#: above this one, so this layer calls it without importing it.
+LOSS_RESOLVERS: dict = {}
 
 
 @dataclass(frozen=True)
@@ -61,7 +66,8 @@ class LossCoefficients:
         ratio by Eq 12; Table 1 lists 95.98, which Eq 12 reproduces.
     kind : str
         ``"numbers"`` (the default): the three coefficients as given. ``"handbook"``: computed
-        from the geometry and fluid by the handbook estimate (:func:`handbook_losses`) whenever
+        from the geometry and fluid by the handbook estimate
+        (:func:`mrshock.losses.handbook.handbook_losses`) whenever
         the design is built, so they follow every change of the design.
     compression_velocity, rebound_velocity : float
         Stroke speeds [m/s] the handbook estimate is evaluated at (default the paper's CFD
@@ -113,9 +119,9 @@ class Design:
         unknown = set(self.settings) - set(SOLVER_SECTIONS)
         if unknown:
             raise DesignError(sorted(unknown)[0], "section", f"one of {list(SOLVER_SECTIONS)}")
-        if self.losses.kind == "handbook":
+        if self.losses.kind != "numbers":
             # frozen: the computed coefficients are part of the value, set once here
-            object.__setattr__(self, "losses", handbook_losses(self))
+            object.__setattr__(self, "losses", LOSS_RESOLVERS[self.losses.kind](self))
 
     def at_temperature(self, temperature: float, field: str = "temperature") -> Design:
         """This design with its fluid at T [K] (:meth:`MRFluid.at_temperature`); handbook loss
@@ -241,88 +247,6 @@ def _replace_fields(obj, tree: Mapping):
             sub[1] if isinstance(sub, tuple) else _replace_fields(getattr(obj, name), sub)
         )
     return dataclasses.replace(obj, **values)
-
-
-def _handbook_key(design: Design) -> tuple:
-    import json
-
-    k = design.losses
-    return (
-        design.geometry,
-        design.fluid,
-        json.dumps(design.settings.get("cfd", {}), sort_keys=True, default=str),
-        k.friction_factor_reynolds,
-        k.compression_velocity,
-        k.rebound_velocity,
-    )
-
-
-_HANDBOOK_CACHE: dict = {}
-_HANDBOOK_CACHE_SIZE = 4096
-
-#: Fixed-point iterations of the rebound flow split and the handbook coefficients, and their
-#: relative tolerance.
-_HANDBOOK_ITERATIONS, _HANDBOOK_TOLERANCE = 50, 1e-10
-
-
-def handbook_losses(design: Design) -> LossCoefficients:
-    """The design's loss coefficients by the handbook estimate (``[losses] kind = "handbook"``).
-
-    Compression: :func:`mrshock.cfd.handbook.handbook_loss_coefficients` at
-    ``compression_velocity``, all flow through the orifice. Rebound: at ``rebound_velocity`` the
-    flow split (Eq 24, at 0 A) depends on the coefficients and the coefficients on the flow
-    split, so both are iterated to a fixed point from the compression coefficient (converges in
-    a few steps: the handbook terms vary slowly with the flow rate). Cached in memory by the
-    inputs (geometry, fluid, ``[cfd]`` section, speeds).
-
-    The handbook estimate lives in the CFD package (a solver layer above this one); it needs only
-    ``fluids`` and scipy and is imported here when first used. See the handbook's own docstring
-    for what it counts and its limits (its laminar contraction term, for one).
-    """
-    key = _handbook_key(design)
-    cached = _HANDBOOK_CACHE.get(key)
-    if cached is not None:
-        return cached
-    from .cfd.handbook import handbook_loss_coefficients
-
-    k = design.losses
-    # the compression estimate reads no loss coefficient: zeros only make the trial valid
-    numbers = dataclasses.replace(
-        k, kind="numbers", orifice_compression=0.0, orifice_rebound=0.0, bypass_rebound=0.0
-    )
-    trial = dataclasses.replace(design, losses=numbers)
-    comp = handbook_loss_coefficients(trial, k.compression_velocity, "compression")
-    k_oc = comp.paths["orifice"].total
-    k_or, k_br = k_oc, k_oc
-    for _ in range(_HANDBOOK_ITERATIONS):
-        trial = dataclasses.replace(
-            design,
-            losses=dataclasses.replace(
-                numbers, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
-            ),
-        )
-        reb = handbook_loss_coefficients(trial, k.rebound_velocity, "rebound")
-        new_or, new_br = reb.paths["orifice"].total, reb.paths["bypass"].total
-        done = math.isclose(new_or, k_or, rel_tol=_HANDBOOK_TOLERANCE) and math.isclose(
-            new_br, k_br, rel_tol=_HANDBOOK_TOLERANCE
-        )
-        k_or, k_br = new_or, new_br
-        if done:
-            break
-    else:
-        raise SolverError(
-            "losses.kind = handbook",
-            f"the rebound flow split did not settle in {_HANDBOOK_ITERATIONS} iterations "
-            f"(last sum k: orifice {k_or:.6g}, bypass {k_br:.6g})",
-            "try the three coefficients in [losses] instead (e.g. from `mrshock losses`)",
-        )
-    result = dataclasses.replace(
-        k, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
-    )
-    if len(_HANDBOOK_CACHE) >= _HANDBOOK_CACHE_SIZE:
-        _HANDBOOK_CACHE.clear()
-    _HANDBOOK_CACHE[key] = result
-    return result
 
 
 # --------------------------------------------------------------------------------------------------
@@ -798,7 +722,6 @@ __all__ = [
     "as_design",
     "design_from_dict",
     "design_to_dict",
-    "handbook_losses",
     "load_design",
     "registry",
     "save_design",

@@ -441,8 +441,10 @@ def friction_factor_reynolds(design) -> float:
     )
 
 
-def loss_coefficients(design) -> dict[str, float]:
-    """C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4 [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6]."""
+def valve_coefficients(design) -> dict[str, float]:
+    """The valve coefficients C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4
+    [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6]. (The loss coefficients sum k they are built from are
+    the design's :class:`~mrshock.design.LossCoefficients`.)"""
     design = as_design(design)
     g, f, k = design.geometry, design.fluid, design.losses
     return {
@@ -498,7 +500,7 @@ def valve_constants(design, losses: str = "total") -> ValveConstants:
     Cached per design object (a Design is immutable).
     """
     g, f = design.geometry, design.fluid
-    c = loss_coefficients(design)
+    c = valve_coefficients(design)
     if losses == "major":
         c["C2"] = c["C3"] = c["C5"] = 0.0
     values = dict(

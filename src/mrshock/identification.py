@@ -626,7 +626,7 @@ def default_parameters(design, traces, velocity_method="auto", velocity_options=
     examples: mu -11 %, tau_0 +50 %, intervals excluding the truth).
     """
     from .analysis.velocity import estimate_velocity
-    from .hydraulics import flow_rate_eq5, loss_coefficients
+    from .hydraulics import flow_rate_eq5, valve_coefficients
 
     v_max = max(
         float(np.max(estimate_velocity(t, velocity_method, **(velocity_options or {}))))
@@ -635,7 +635,7 @@ def default_parameters(design, traces, velocity_method="auto", velocity_options=
     if v_max <= 0:
         return ["mu", "tau0"], "mu, tau0 (no compression in the traces)"
     q = flow_rate_eq5(design.geometry.strut_inner_diameter, v_max)
-    minor = loss_coefficients(design)["C2"] * q * q
+    minor = valve_coefficients(design)["C2"] * q * q
     share = minor / float(pressure_drop(design, v_max, 0.0))
     if share >= MINOR_LOSS_SHARE:
         return ["mu", "tau0", "k_oc"], (

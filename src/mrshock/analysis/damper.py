@@ -42,7 +42,7 @@ import numpy as np
 
 from .._jit import compile_kernel, jitable
 from ..errors import InputError
-from ..hydraulics import flow_rate_eq5, loss_coefficients
+from ..hydraulics import flow_rate_eq5, valve_coefficients
 from ..valve import (
     compression_pressure_drop_eq15,
     damping_force_eq3,
@@ -104,7 +104,7 @@ def symmetric_pressure_drop(
         if yield_stress is None
         else np.asarray(yield_stress, dtype=float)
     )
-    k = loss_coefficients(design)
+    k = valve_coefficients(design)
     c1_per_mu = k["C1"] / f.plastic_viscosity  # Eq 10 is linear in mu
     c2 = 0.0 if losses == "major" else k["C2"]
     q = np.abs(flow_rate_eq5(g.strut_inner_diameter, v))

@@ -1,55 +1,84 @@
 """Loss coefficients and entry length of the MR valve without commercial CFD (paper §3.3).
 
-Two ways: a handbook estimate (:mod:`mrshock.cfd.handbook`, always available) and axisymmetric
-CFD with OpenFOAM v1912 (:mod:`mrshock.cfd.valve`, needs the ``openfoam`` binaries). Both end in
+Two ways (:func:`run_loss_cases`): a handbook estimate (:mod:`mrshock.losses.handbook`, always
+available) and axisymmetric CFD with OpenFOAM v1912 (:mod:`mrshock.cfd.valve`, needs the
+``openfoam`` binaries). Both end in
 the design's total loss coefficients (Eq 37, 38) so that ``Design.updated`` can take them.
 """
 
 from __future__ import annotations
 
+from ..paper import CFD_COMPRESSION_VELOCITY, CFD_REBOUND_VELOCITY
 from .foam import CfdRunError, OpenFOAMNotFoundError
 from .settings import CfdSettings, cfd_settings
 
+#: The paper's CFD operating points (§3.3): (mode, stroke speed [m/s]).
+PAPER_CASES = (("compression", CFD_COMPRESSION_VELOCITY), ("rebound", CFD_REBOUND_VELOCITY))
+
 __all__ = [
+    "PAPER_CASES",
     "CfdRunError",
     "CfdSettings",
     "OpenFOAMNotFoundError",
     "cfd_settings",
-    "loss_coefficients",
+    "run_loss_cases",
     "updated_design",
 ]
 
 
-def loss_coefficients(
-    design, stroke_velocity: float, mode: str = "compression", method: str = "cfd", **options
+def run_loss_cases(
+    design,
+    cases=PAPER_CASES,
+    method: str = "cfd",
+    case_dirs=None,
+    progress=None,
+    **options,
 ):
-    """Total loss coefficients of the valve at a stroke speed |s_dot| [m/s].
+    """The total loss coefficients of the valve at several operating points, all at once.
 
     Parameters
     ----------
     design : Design
-    stroke_velocity : stroke speed [m/s] (sign ignored; ``mode`` sets the direction).
-    mode : "compression" (orifice only) or "rebound" (orifice and bypass in parallel).
-    method : "handbook" -> :class:`~mrshock.cfd.handbook.HandbookResult` (per-term breakdown);
-        "cfd" -> :class:`~mrshock.cfd.valve.CfdResult` (axial pressure, total pressure drop,
-        flow split, entry length, residuals, averaging window).
-    options : for "cfd": ``case_dir``, ``progress`` and any :class:`CfdSettings` field.
+    cases : sequence of (mode, stroke speed [m/s])
+        ``mode`` "compression" (orifice only) or "rebound" (orifice and bypass in parallel);
+        the speed's sign is ignored (the mode sets the direction). Default
+        :data:`PAPER_CASES`, the paper's CFD points: compression at 2.5 m/s, rebound at
+        1.33 m/s (§3.3).
+    method : str
+        "handbook": :class:`~mrshock.losses.handbook.HandbookResult` (per-term breakdown; no
+        CFD, :mod:`mrshock.losses.handbook`); "cfd": :class:`~mrshock.cfd.valve.CfdResult`
+        (axial pressure, total pressure drop, flow split, entry length, residuals, averaging
+        window), the cases run concurrently, one OpenFOAM process each
+        (:func:`mrshock.cfd.valve.run_valves`).
+    case_dirs : sequence of path, optional
+        "cfd": one folder per case (created; kept); new temporary folders when None.
+    progress : callable, optional
+        "cfd": progress(index, iteration, total), ``index`` into ``cases``.
+    options
+        "cfd": any :class:`CfdSettings` field, for every case.
 
-    Both results have ``loss_coefficients``: a dict of design keys ("losses.orifice_compression",
-    or "losses.orifice_rebound" and "losses.bypass_rebound") to values.
+    Returns
+    -------
+    list
+        One result per case, in the order of ``cases``. Each has ``loss_coefficients``: a
+        dict of design keys ("losses.orifice_compression", or "losses.orifice_rebound" and
+        "losses.bypass_rebound") to values [-].
     """
     from ..errors import InputError
 
+    cases = list(cases)
     if method == "handbook":
-        from .handbook import handbook_loss_coefficients
+        from ..losses.handbook import handbook_loss_coefficients
 
-        if options:
-            raise InputError("options", sorted(options), "no options for the handbook method")
-        return handbook_loss_coefficients(design, stroke_velocity, mode)
+        extra = {**options, "case_dirs": case_dirs, "progress": progress}
+        given = sorted(k for k, v in extra.items() if v is not None)
+        if given:
+            raise InputError("options", given, "no options for the handbook method")
+        return [handbook_loss_coefficients(design, v, mode) for mode, v in cases]
     if method == "cfd":
-        from .valve import run_valve
+        from .valve import run_valves
 
-        return run_valve(design, stroke_velocity, mode, **options)
+        return run_valves(design, cases, case_dirs, progress, **options)
     raise InputError("method", method, '"handbook" or "cfd"')
 
 

@@ -15,16 +15,9 @@ import numpy as np
 
 from ..errors import GeometryError, InputError
 from . import foam
-from .case import (
-    BlockLayout,
-    Interval,
-    annulus_layout,
-    field_files,
-    graded,
-    mean_velocity_force,
-    system_files,
-    write_case,
-)
+from .case import field_files, mean_velocity_force, system_files, write_case
+from .mesh import annulus_layout, entrance_layout
+from .post import ENTRY_FRACTION, ENTRY_GRADIENT_TOLERANCE, gap_flow, settling_point
 from .settings import CfdSettings
 
 _PRESSURE_GRADIENT = re.compile(r"pressure gradient = (\S+)")
@@ -170,17 +163,15 @@ class EntranceResult:
 
     def entry_length(self, fraction: float | None = None) -> float | None:
         """Hydrodynamic entry length [m]: where the peak velocity has come, and stays, within
-        1 - ``fraction`` of the fully developed peak (``valve._settling_point``, the valve
-        case's criterion; ``fraction`` None: ``valve.ENTRY_FRACTION``, 0.99); the last two gap
+        1 - ``fraction`` of the fully developed peak (:func:`.post.settling_point`, the valve
+        case's criterion; ``fraction`` None: ``post.ENTRY_FRACTION``, 0.99); the last two gap
         widths before the outlet are left out. None when not reached."""
-        from .valve import ENTRY_FRACTION, _settling_point
-
         if fraction is None:
             fraction = ENTRY_FRACTION
 
         inside = self.x <= self.x[-1] - self.hydraulic_diameter
         ratio = self.peak_velocity / self.developed_peak
-        return _settling_point(self.x[inside], ratio[inside], 1.0 - fraction)
+        return settling_point(self.x[inside], ratio[inside], 1.0 - fraction)
 
     def incremental_pressure_drop(self) -> np.ndarray:
         """K(x) = (p(0) - p(x)) / (U^2 / 2) - 4 f_fd x / D_h [-] at the cell columns (Shah &
@@ -203,49 +194,13 @@ class EntranceResult:
         """Entry length [m] read from the pressure as the paper reads its Fig. 5a: where
         -dp/dx of the area-averaged pressure has come, and stays, within ``tolerance`` of the
         fully developed gradient (the valve case's ``entry_length_pressure`` criterion;
-        ``tolerance`` None: ``valve.ENTRY_GRADIENT_TOLERANCE``, 1 %)."""
-        from .valve import ENTRY_GRADIENT_TOLERANCE, _settling_point
-
+        ``tolerance`` None: ``post.ENTRY_GRADIENT_TOLERANCE``, 1 %)."""
         if tolerance is None:
             tolerance = ENTRY_GRADIENT_TOLERANCE
 
         inside = self.x <= self.x[-1] - self.hydraulic_diameter
         ratio = -np.gradient(self.pressure, self.x) / self.developed_gradient
-        return _settling_point(self.x[inside], ratio[inside], tolerance)
-
-
-def entrance_layout(
-    inner: float, outer: float, length: float, cells_radial: int, aspect_ratio: float, growth: float
-) -> BlockLayout:
-    """A straight annulus from an inlet (x = 0) to an outlet (x = ``length``): square cells of
-    the radial size at the inlet growing by ``growth`` per cell to ``aspect_ratio`` (axial over
-    radial), then uniform to the outlet."""
-    h = (outer - inner) / cells_radial
-    axial = []
-    start = 0.0
-    if aspect_ratio > 1.0 and growth > 1.0:
-        n_grow = math.ceil(math.log(aspect_ratio) / math.log(growth)) + 1
-        start = min(h * (growth**n_grow - 1) / (growth - 1), 0.5 * length)
-        n, ratio = graded(start, h, growth)
-        axial.append(Interval(0.0, start, n, ratio))
-    axial.append(Interval(start, length, max(4, round((length - start) / (h * aspect_ratio)))))
-    last = len(axial) - 1
-    names = {"r-": "inner", "r+": "outer"}
-
-    def patch(side, i, j):
-        if side == "x-":
-            return "inlet" if j == 0 else "inner"
-        if side == "x+":
-            return "outlet" if j == last else "inner"
-        return names[side]
-
-    return BlockLayout(
-        radial=[Interval(inner, outer, cells_radial)],
-        axial=axial,
-        fluid={(0, j): "gap" for j in range(len(axial))},
-        patch=patch,
-        patch_types={"inlet": "patch", "outlet": "patch", "inner": "wall", "outer": "wall"},
-    )
+        return settling_point(self.x[inside], ratio[inside], tolerance)
 
 
 def run_annulus_entrance(
@@ -338,10 +293,8 @@ def run_annulus_entrance(
         cells=cells,
         case_dir=case / "developed",
     )
-    from .valve import _gap_flow
-
-    q_dev = float(_gap_flow(developed.u[:, None], developed.r[:, None], gap)[0])
-    peak_fd = float(developed.u.max()) * _gap_flow(u, r, gap) / q_dev
+    q_dev = float(gap_flow(developed.u[:, None], developed.r[:, None], gap)[0])
+    peak_fd = float(developed.u.max()) * gap_flow(u, r, gap) / q_dev
     return EntranceResult(
         x=x,
         pressure=pressure,

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import MrshockError, SolverError
+from ..errors import SolverError
 
 #: Where Debian's ``openfoam`` package installs OpenFOAM v1912.
 DEBIAN_PROJECT_DIR = "/usr/share/openfoam"
@@ -20,8 +20,43 @@ class OpenFOAMNotFoundError(SolverError):
     """An OpenFOAM executable (blockMesh, simpleFoam, ...) is not on the PATH."""
 
 
-class CfdRunError(MrshockError):
-    """An OpenFOAM run failed or diverged; the case folder is kept for inspection."""
+class CfdRunError(SolverError):
+    """An OpenFOAM run failed or diverged, or its output is not what was asked for: a solver
+    failure on accepted input (exit status 1 on the command line), not bad input. The case
+    folder is kept for inspection."""
+
+
+class Settling:
+    """Convergence criterion on the monitored quantities of a running valve case.
+
+    Reads the solver's output lines (``foam.run``'s ``monitor``): the inlet's area-averaged
+    pressure p_1 [m^2/s^2] (the pressure drop, the outlet pressure being fixed) and the volume
+    integral of U_x over the orifice zone [m^4/s] (proportional to the orifice flow Q_o, hence
+    the flow split). Settled when each varies over the last ``window`` iterations by less than
+    ``tolerance`` relative: (max - min) / |mean| < tolerance. Returns True (stop) from then on.
+    """
+
+    _PRESSURE = re.compile(r"areaAverage\(inlet\) of p = (\S+)")
+    _FLOW = re.compile(r"volIntegrate\(\w+\) of U = \((\S+)")
+
+    def __init__(self, tolerance: float, window: int):
+        self.tolerance, self.window = tolerance, window
+        self.pressure: list[float] = []
+        self.flow: list[float] = []
+        self.settled = False
+
+    def __call__(self, line: str) -> bool:
+        for pattern, series in ((self._PRESSURE, self.pressure), (self._FLOW, self.flow)):
+            m = pattern.search(line)
+            if m:
+                series.append(float(m.group(1)))
+        n = self.window
+        if not self.settled and len(self.pressure) >= n and len(self.flow) >= n:
+            self.settled = all(
+                np.ptp(w) < self.tolerance * abs(w.mean())
+                for w in (np.asarray(self.pressure[-n:]), np.asarray(self.flow[-n:]))
+            )
+        return self.settled
 
 
 def require(executable: str) -> str:
@@ -156,8 +191,9 @@ def check_residuals(log: Path, case_dir: Path) -> dict:
         if series.size and (not np.all(np.isfinite(series)) or series[-1] > 1.0):
             raise CfdRunError(
                 f"openfoam.residual.{name}",
-                float(series[-1]),
-                f"a bounded residual (the run diverged); case kept in {case_dir}",
+                f"initial residual {float(series[-1]):.3g}, the run diverged",
+                f"a bounded residual: try finer cells or more under-relaxation; case kept in "
+                f"{case_dir}",
             )
     return {name: float(s[-1]) for name, s in res.items() if s.size}
 
@@ -172,7 +208,11 @@ def last_time(case_dir: Path) -> Path:
             continue
     times.sort()
     if not times or times[-1][0] == 0:
-        raise CfdRunError("openfoam.results", str(case_dir), "a time folder written by the solver")
+        raise CfdRunError(
+            "openfoam.results",
+            f"no time folder written in {case_dir}",
+            "see the solver's log there",
+        )
     return times[-1][1]
 
 
@@ -185,18 +225,22 @@ def read_field(path: Path, cells: int | None = None) -> np.ndarray:
     if m:
         value = np.array(m.group(1).strip("()").split(), dtype=float)
         if cells is None:
-            raise CfdRunError("openfoam.field", str(path), "a non-uniform field")
+            raise CfdRunError(
+                "openfoam.field", f"{path} is uniform", "a non-uniform field (give the cells)"
+            )
         return np.tile(value, (cells, 1)) if value.size > 1 else np.full(cells, value[0])
     m = re.match(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(", text[start:])
     if not m:
-        raise CfdRunError("openfoam.field", str(path), "an ASCII internalField")
+        raise CfdRunError("openfoam.field", f"{path} has no ASCII internalField", "ascii output")
     n = int(m.group(2))
     body_start = start + m.end()
     body_end = text.index("\n)", body_start)
     body = text[body_start:body_end].replace("(", " ").replace(")", " ")
     values = np.array(body.split(), dtype=float)
     if not np.all(np.isfinite(values)):
-        raise CfdRunError("openfoam.field", str(path), "finite values (the run diverged)")
+        raise CfdRunError(
+            "openfoam.field", f"non-finite values in {path}, the run diverged", "a converging run"
+        )
     return values.reshape(n, 3) if m.group(1) == "vector" else values
 
 

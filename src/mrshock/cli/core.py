@@ -158,12 +158,12 @@ def design_show(design: DesignArg):
 
     from .._format import plain_values
     from ..design import design_to_dict
-    from ..hydraulics import loss_coefficients
+    from ..hydraulics import valve_coefficients
 
     d = _design(design)
     typer.echo(tomli_w.dumps(plain_values(design_to_dict(d))).rstrip())
     typer.echo("\n# derived (SI): C1, C4 [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6]")
-    for k, v in loss_coefficients(d).items():
+    for k, v in valve_coefficients(d).items():
         typer.echo(f"# {k} = {v:.6g}")
 
 

@@ -51,7 +51,7 @@ def losses(
     OUT/losses.json; for CFD the OpenFOAM cases with their logs and a field figure stay in OUT."""
     from .. import save_design
     from .._files import output_file, output_folder
-    from ..cfd import loss_coefficients, updated_design
+    from ..cfd import run_loss_cases, updated_design
     from ..designs import resolve
     from ..errors import InputError
     from ..provenance import stamp_toml
@@ -79,13 +79,14 @@ def losses(
     speeds = [
         velocity if velocity is not None else (2.5 if m == "compression" else 1.33) for m in modes
     ]
+    cases = list(zip(modes, speeds))
     if method == "cfd":  # both modes at once: one OpenFOAM process each, in its own folder
-        cfd_results = _run_cfd(
-            d, list(zip(modes, speeds)), out, cells_across_gap, iterations, average_iterations
-        )
-    for i, (m, v) in enumerate(zip(modes, speeds)):
+        computed = _run_cfd(d, cases, out, cells_across_gap, iterations, average_iterations)
+    else:
+        computed = run_loss_cases(d, cases, "handbook")
+    for i, (m, v) in enumerate(cases):
+        r = computed[i]
         if method == "handbook":
-            r = loss_coefficients(d, v, m, method="handbook")
             summary[m] = {
                 "stroke_velocity [m/s]": abs(v),
                 "paths": {
@@ -106,7 +107,6 @@ def losses(
                     f"Q = {p.flow_rate * 1e3:.3f} L/s, Re = {p.gap_reynolds:.0f}"
                 )
         else:
-            r = cfd_results[i]
             from ..cfd.figures import plot_fields
 
             figure = plot_fields(r, out / f"fields_{m}.png")
@@ -163,7 +163,7 @@ def _run_cfd(design, runs, out, cells, iterations, average):
     with a progress bar per case."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from ..cfd.valve import run_valves
+    from ..cfd import run_loss_cases
 
     with Progress(
         TextColumn("OpenFOAM {task.description}"),
@@ -179,9 +179,10 @@ def _run_cfd(design, runs, out, cells, iterations, average):
         def progress(index, done, total):
             bar.update(tasks[index], completed=done, total=total)
 
-        return run_valves(
+        return run_loss_cases(
             design,
             runs,
+            "cfd",
             [out / mode for mode, _ in runs],
             progress,
             cells_across_gap=cells,

@@ -13,7 +13,7 @@ from .._format import plain_values
 from .._html import figure_html, table_html
 from ..checks import block_up_velocity, check_design
 from ..design import design_to_dict
-from ..hydraulics import entry_length, friction_factor_reynolds_eq12, loss_coefficients
+from ..hydraulics import entry_length, friction_factor_reynolds_eq12, valve_coefficients
 from ..hydraulics import reynolds_number as reynolds
 from ..valve import controllable_force, damping_force, flow_split, pressure_drop
 
@@ -39,7 +39,7 @@ def design_section(design, out: Path):
             if isinstance(value, dict):
                 continue
             rows.append((section, key, ", ".join(value) if isinstance(value, list) else value))
-    c = loss_coefficients(design)
+    c = valve_coefficients(design)
     units = {
         "C1": "Pa s/m^3",
         "C4": "Pa s/m^3",

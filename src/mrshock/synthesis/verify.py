@@ -41,10 +41,7 @@ def verified_design(design, method="fem", mesh_scale=None, cfd_options=None):
         "fem_elements [-]": res.mesh_elements,
     }
     if method == "cfd":
-        runs = [
-            cfd.loss_coefficients(out, v, mode, "cfd", **(cfd_options or {}))
-            for mode, v in CFD_SPEEDS.items()
-        ]
+        runs = cfd.run_loss_cases(out, CFD_SPEEDS.items(), "cfd", **(cfd_options or {}))
         # the loss coefficients only: the design's entry length is a design variable here, not
         # the development length the compression run measures
         out = out.updated({k: v for r in runs for k, v in r.loss_coefficients.items()})

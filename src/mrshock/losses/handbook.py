@@ -1,4 +1,4 @@
-"""Handbook estimate of the total loss coefficients of the MR valve's annular paths.
+"""Handbook estimate of the total loss coefficients of the MR valve's annular paths (no CFD).
 
 A path (orifice or bypass) is read as three losses in series, as the paper's Fig. 3 draws them:
 sudden contraction from the chamber into the annulus, the developing region of the annulus
@@ -13,13 +13,17 @@ here by hand; the laminar expansion from a momentum balance with the exit veloci
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..cfd.settings import cfd_settings
+from ..design import LOSS_RESOLVERS, Design, LossCoefficients
+from ..errors import InputError, SolverError
 from ..hydraulics import LAMINAR_REYNOLDS_LIMIT, flow_rate_eq5, friction_factor_reynolds_eq12
+from ..valve import flow_split
 from .analytic import annular_poiseuille_profile
 
 #: Shah (1978) constants for parallel plates: K(inf) and the blending constant C of Eq (shah).
@@ -212,7 +216,7 @@ def handbook_path(design, path: str, flow_rate: float, valve_length: float | Non
     Shah's K(x+) is a static pressure drop from a uniform inflow, so it already holds the
     kinetic-energy excess (alpha - 1) of the developed profile; the expansion therefore takes
     alpha = 1 in :func:`expansion_loss_nonuniform` (with the profile's alpha the sum counted
-    alpha - 1 = 0.543 twice). The CFD split (:func:`mrshock.cfd.valve.loss_terms`) uses the
+    alpha - 1 = 0.543 twice). The CFD split (:func:`mrshock.cfd.post.loss_terms`) uses the
     same definitions. Hooper's laminar contraction, (1.2 + 160 / Re_1)(1 - beta^4) on the gap
     velocity head, is a pipe-to-pipe correlation; for the Table 1 valve in compression at
     2.5 m/s it is about six times the contraction term the CFD gives (1.27 vs 0.21). Laminar
@@ -229,8 +233,6 @@ def handbook_path(design, path: str, flow_rate: float, valve_length: float | Non
     poles and the entry's real shape are not represented.
     """
     import fluids.fittings as ff
-
-    from .settings import cfd_settings
 
     g, f = design.geometry, design.fluid
     if path == "orifice":
@@ -306,8 +308,6 @@ def handbook_loss_coefficients(design, stroke_velocity: float, mode: str = "comp
     the core model (``mrshock.flow_split``, Eq 24, with the design's current loss coefficients),
     then each path estimated at its own flow rate.
     """
-    from ..valve import flow_split
-
     v = float(stroke_velocity)
     if not (math.isfinite(v) and v != 0):
         raise InputError("stroke_velocity", stroke_velocity, "a finite non-zero speed in m/s")
@@ -323,3 +323,86 @@ def handbook_loss_coefficients(design, stroke_velocity: float, mode: str = "comp
     else:
         raise InputError("mode", mode, '"compression" or "rebound"')
     return HandbookResult(mode=mode, stroke_velocity=abs(v), paths=paths)
+
+
+def _handbook_key(design: Design) -> tuple:
+    import json
+
+    k = design.losses
+    return (
+        design.geometry,
+        design.fluid,
+        json.dumps(design.settings.get("cfd", {}), sort_keys=True, default=str),
+        k.friction_factor_reynolds,
+        k.compression_velocity,
+        k.rebound_velocity,
+    )
+
+
+_HANDBOOK_CACHE: dict = {}
+_HANDBOOK_CACHE_SIZE = 4096
+
+#: Fixed-point iterations of the rebound flow split and the handbook coefficients, and their
+#: relative tolerance.
+_HANDBOOK_ITERATIONS, _HANDBOOK_TOLERANCE = 50, 1e-10
+
+
+def handbook_losses(design: Design) -> LossCoefficients:
+    """The design's loss coefficients by the handbook estimate (``[losses] kind = "handbook"``).
+
+    Compression: :func:`handbook_loss_coefficients` at
+    ``compression_velocity``, all flow through the orifice. Rebound: at ``rebound_velocity`` the
+    flow split (Eq 24, at 0 A) depends on the coefficients and the coefficients on the flow
+    split, so both are iterated to a fixed point from the compression coefficient (converges in
+    a few steps: the handbook terms vary slowly with the flow rate). Cached in memory by the
+    inputs (geometry, fluid, ``[cfd]`` section, speeds).
+
+    Registered in :data:`mrshock.design.LOSS_RESOLVERS`, so that building a Design with
+    ``[losses] kind = "handbook"`` calls it. See :func:`handbook_path` for what it counts and
+    its limits (its laminar contraction term, for one).
+    """
+    key = _handbook_key(design)
+    cached = _HANDBOOK_CACHE.get(key)
+    if cached is not None:
+        return cached
+    k = design.losses
+    # the compression estimate reads no loss coefficient: zeros only make the trial valid
+    numbers = dataclasses.replace(
+        k, kind="numbers", orifice_compression=0.0, orifice_rebound=0.0, bypass_rebound=0.0
+    )
+    trial = dataclasses.replace(design, losses=numbers)
+    comp = handbook_loss_coefficients(trial, k.compression_velocity, "compression")
+    k_oc = comp.paths["orifice"].total
+    k_or, k_br = k_oc, k_oc
+    for _ in range(_HANDBOOK_ITERATIONS):
+        trial = dataclasses.replace(
+            design,
+            losses=dataclasses.replace(
+                numbers, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
+            ),
+        )
+        reb = handbook_loss_coefficients(trial, k.rebound_velocity, "rebound")
+        new_or, new_br = reb.paths["orifice"].total, reb.paths["bypass"].total
+        done = math.isclose(new_or, k_or, rel_tol=_HANDBOOK_TOLERANCE) and math.isclose(
+            new_br, k_br, rel_tol=_HANDBOOK_TOLERANCE
+        )
+        k_or, k_br = new_or, new_br
+        if done:
+            break
+    else:
+        raise SolverError(
+            "losses.kind = handbook",
+            f"the rebound flow split did not settle in {_HANDBOOK_ITERATIONS} iterations "
+            f"(last sum k: orifice {k_or:.6g}, bypass {k_br:.6g})",
+            "try the three coefficients in [losses] instead (e.g. from `mrshock losses`)",
+        )
+    result = dataclasses.replace(
+        k, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
+    )
+    if len(_HANDBOOK_CACHE) >= _HANDBOOK_CACHE_SIZE:
+        _HANDBOOK_CACHE.clear()
+    _HANDBOOK_CACHE[key] = result
+    return result
+
+
+LOSS_RESOLVERS["handbook"] = handbook_losses
