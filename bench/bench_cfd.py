@@ -297,9 +297,7 @@ def main() -> int:
     ks, times = [], []
     for n in (12, 18, 27):
         t = time.perf_counter()
-        m = one_case(
-            d, 2.5, "compression", "cfd", case_dir=root / f"mesh{n}", cells_across_gap=n
-        )
+        m = one_case(d, 2.5, "compression", "cfd", case_dir=root / f"mesh{n}", cells_across_gap=n)
         times.append(time.perf_counter() - t)
         ks.append(m.loss_coefficients["losses.orifice_compression"])
         le = "-" if m.entry_length is None else f"{m.entry_length * 1e3:.1f}"
