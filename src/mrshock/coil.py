@@ -6,9 +6,9 @@ alpha copper's temperature coefficient [1/K]; R_th thermal resistance from the w
 ambient [K/W]; P = I^2 R power [W]; J = I / A_wire current density [A/m^2]; Psi flux linkage [Wb];
 L = Psi / I secant inductance [H]; V supply voltage [V].
 
-The winding's mean turn and the wire's resistivity come from the same layout the magnetic FEM uses
-(:func:`mrshock.magnetics.valve_layout`, pure Python, imported when needed), so the resistance here
-and in ``mrshock field`` are one number.
+The winding's mean turn comes from the same radii the magnetic FEM's layout uses
+(:meth:`mrshock.geometry.Geometry.coil_radii`, with the design's ``[magnetics]`` settings), so the
+resistance here and in ``mrshock field`` are one number.
 """
 
 from __future__ import annotations
@@ -167,14 +167,14 @@ def coil_resistance(design, settings=None, temperature=COPPER_REFERENCE_TEMPERAT
     Raises
     ------
     GeometryError
-        The winding does not fit its groove (see :func:`mrshock.magnetics.valve_layout`).
+        The winding does not fit its groove (:meth:`mrshock.geometry.Geometry.coil_radii`).
     """
-    from .magnetics.layout import parse_settings, valve_layout
+    from .magnetics.layout import parse_settings
 
     s = settings if settings is not None else parse_settings(design.settings.get("magnetics"))
-    lay = valve_layout(design, s)
     coil = design.geometry.coil
-    mean_turn = math.pi * (lay.coil_radii[0] + lay.coil_radii[1])
+    r_in, r_out = design.geometry.coil_radii(s.coil_outer_diameter, s.core_bore_diameter)
+    mean_turn = math.pi * (r_in + r_out)
     length = coil.count * coil.turns * mean_turn
     return {
         "resistance": float(

@@ -558,7 +558,7 @@ def design_from_dict(data: Mapping, origin: str = "design") -> Design:
 
 
 def load_design(source: str | Path) -> Design:
-    """Read a design: a built-in design name (``"kang2021"``, :data:`mrshock.designs.BUILTIN`) or
+    """Read a design: a built-in design name (``"kang2021"``, :data:`BUILTIN_DESIGNS`) or
     the path of a TOML design file (units as strings), as the command line's DESIGN argument.
 
     Raises
@@ -568,9 +568,7 @@ def load_design(source: str | Path) -> Design:
         fields, bad units, invalid or inconsistent values; the message names the field, the value
         and what was expected.
     """
-    from .designs import BUILTIN
-
-    if isinstance(source, str) and source in BUILTIN:
+    if isinstance(source, str) and source in BUILTIN_DESIGNS:
         return _builtin(source)
     path = Path(source)
     try:
@@ -579,9 +577,14 @@ def load_design(source: str | Path) -> Design:
         raise DesignError(
             "design file",
             str(path),
-            f"a built-in design name {list(BUILTIN)} or a readable TOML file ({exc.strerror})",
+            f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file "
+            f"({exc.strerror})",
         ) from None
     return _from_toml(text, str(path), path.stem)
+
+
+#: Names of the built-in designs: files ``<name>.toml`` in :mod:`mrshock.designs`.
+BUILTIN_DESIGNS = ("kang2021", "kang2021_circuit")
 
 
 @functools.cache

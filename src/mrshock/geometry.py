@@ -246,6 +246,55 @@ class Geometry:
                 f"{depth * mm:g} mm = {room * mm**2:.3g} mm^2",
             )
 
+    def coil_radii(
+        self, outer_diameter: float | None = None, bore_diameter: float = 0.0
+    ) -> tuple[float, float]:
+        """Inner and outer radius of a coil's winding [m], checked to hold its turns.
+
+        Parameters
+        ----------
+        outer_diameter : float, optional
+            Outer diameter of the winding [m] (``[magnetics] coil_outer_diameter``); None: up
+            to the orifice's inner wall, D_o - t_o (NOTES item 13).
+        bore_diameter : float
+            Diameter of a bore in the inner core [m] (``[magnetics] core_bore_diameter``).
+
+        Returns
+        -------
+        tuple of float
+            (D_coil / 2, outer_diameter / 2) [m].
+
+        Raises
+        ------
+        GeometryError
+            The winding is not between the bore and the orifice wall, or its turns do not fit
+            it: N_turn d^2 > h_coil (r_out - r_in) (square packing, as the magnetic layout).
+        """
+        coil, mm = self.coil, 1e3
+        r_wall = self.orifice_radii[0]
+        r_in = coil.inner_diameter / 2
+        r_out = outer_diameter / 2 if outer_diameter is not None else r_wall
+        r_bore = bore_diameter / 2
+        if not (r_bore < r_in < r_out <= r_wall * (1 + 1e-12)):
+            raise GeometryError(
+                "magnetics.coil_outer_diameter",
+                f"{2 * r_out * mm:g} mm",
+                f"a coil between its inner diameter {2 * r_in * mm:g} mm and the "
+                f"orifice wall {2 * r_wall * mm:g} mm, outside the bore "
+                f"{2 * r_bore * mm:g} mm",
+            )
+        copper = coil.turns * coil.wire_diameter**2
+        area = coil.height * (r_out - r_in)
+        if copper > area * (1 + 1e-9):
+            raise GeometryError(
+                "coil.turns",
+                coil.turns,
+                f"turns that fit the winding space: {coil.turns} x d^2 = "
+                f"{copper * mm**2:.1f} mm^2 exceeds {area * mm**2:.1f} mm^2 "
+                "(height x radial depth)",
+            )
+        return r_in, r_out
+
     @property
     def groove_fill(self) -> float:
         """Copper fill of a coil groove up to the orifice wall, N_turn pi/4 d^2 / (h depth) [-]."""

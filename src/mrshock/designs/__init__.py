@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
+from ..design import BUILTIN_DESIGNS as BUILTIN
 from ..design import as_design as resolve
 from ..errors import DesignError
-
-#: Names of the built-in designs (files ``<name>.toml`` in this package).
-BUILTIN = ("kang2021", "kang2021_circuit")
 
 
 def builtin(name: str):

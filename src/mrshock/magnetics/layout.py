@@ -290,12 +290,9 @@ def valve_layout(design, settings: MagneticsSettings | None = None) -> ValveLayo
     s = settings if settings is not None else parse_settings(design.settings.get("magnetics"))
     g = design.geometry
     coil = g.coil
-    mm = 1e3
     r_in_orifice, r_out_orifice = g.orifice_radii
     r_in_bypass = g.bypass_radii[0]
     r_strut = g.strut_inner_diameter / 2
-    r_coil_in = coil.inner_diameter / 2
-    r_coil_out = s.coil_outer_diameter / 2 if s.coil_outer_diameter is not None else r_in_orifice
     r_bore = s.core_bore_diameter / 2
     if coil.count != len(g.pole_lengths) - 1:
         raise GeometryError(
@@ -304,24 +301,7 @@ def valve_layout(design, settings: MagneticsSettings | None = None) -> ValveLayo
             f"one coil between each pair of poles: {len(g.pole_lengths) - 1} for "
             f"{len(g.pole_lengths)} poles (NOTES item 13)",
         )
-    if not (r_bore < r_coil_in < r_coil_out <= r_in_orifice * (1 + 1e-12)):
-        raise GeometryError(
-            "magnetics.coil_outer_diameter",
-            f"{2 * r_coil_out * mm:g} mm",
-            f"a coil between its inner diameter {2 * r_coil_in * mm:g} mm and the "
-            f"orifice wall {2 * r_in_orifice * mm:g} mm, outside the bore "
-            f"{2 * r_bore * mm:g} mm",
-        )
-    copper = coil.turns * coil.wire_diameter**2
-    area = coil.height * (r_coil_out - r_coil_in)
-    if copper > area * (1 + 1e-9):
-        raise GeometryError(
-            "coil.turns",
-            coil.turns,
-            f"turns that fit the winding space: {coil.turns} x d^2 = "
-            f"{copper * mm**2:.1f} mm^2 exceeds {area * mm**2:.1f} mm^2 "
-            "(height x radial depth)",
-        )
+    r_coil_in, r_coil_out = g.coil_radii(s.coil_outer_diameter, s.core_bore_diameter)
 
     # Axial positions: entry, then pole, coil, pole, ... (NOTES item 13), ending at L.
     z = g.entry_length
