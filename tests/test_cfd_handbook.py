@@ -257,3 +257,37 @@ def test_recoil_valve_settings_and_geometry_errors():
     tall = s.with_overrides(recoil_valve_lift=0.06)
     with pytest.raises(GeometryError, match="cfd.recoil_valve_lift"):
         valve_geometry(DESIGN, tall)
+
+
+def test_run_loss_cases_takes_both_modes_at_once():
+    """The paper's two CFD points by default, in order, each the same as on its own; the
+    handbook takes no CFD options."""
+    both = run_loss_cases(DESIGN, method="handbook")
+    assert [r.mode for r in both] == ["compression", "rebound"]
+    assert [r.stroke_velocity for r in both] == [2.5, 1.33]
+    for r in both:
+        (alone,) = run_loss_cases(DESIGN, [(r.mode, r.stroke_velocity)], "handbook")
+        assert alone.loss_coefficients == r.loss_coefficients
+    assert set(both[1].loss_coefficients) == {"losses.orifice_rebound", "losses.bypass_rebound"}
+    with pytest.raises(InputError, match="options"):
+        run_loss_cases(DESIGN, method="handbook", cells_across_gap=12)
+    with pytest.raises(InputError, match="options"):
+        run_loss_cases(DESIGN, method="handbook", case_dirs=["a", "b"])
+
+
+def test_failed_cfd_run_is_one_line_exit_1(tmp_path, monkeypatch, capsys):
+    """A CFD run that fails is a solver failure (CfdRunError is a SolverError, not bad input):
+    the CLI prints it in one line and exits 1, not 2."""
+    from mrshock.cfd import CfdRunError, foam
+    from mrshock.cli import main
+
+    def failing(case_dir, *args, **kwargs):
+        raise CfdRunError("openfoam.blockMesh", "exit status 1: bad mesh", "a valid mesh")
+
+    monkeypatch.setattr(foam, "require", lambda exe: exe)
+    monkeypatch.setattr(foam, "run", failing)
+    code = main(["losses", "kang2021", "--method", "cfd", "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err.strip()
+    assert code == 1
+    assert len(err.splitlines()) == 1 and "openfoam.blockMesh" in err and "Traceback" not in err
+    assert issubclass(CfdRunError, mrshock.SolverError) and not issubclass(CfdRunError, ValueError)

@@ -91,4 +91,4 @@ def foam_file(cls: str, obj: str, entries: Mapping, location: str | None = None)
         top += block({key: value}, 0)
         if isinstance(value, Mapping | list):
             top.append("")
-    return "\n".join(top) + "\n"
+    return "\n".join(top).rstrip("\n") + "\n"
