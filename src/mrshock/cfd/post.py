@@ -28,7 +28,7 @@ def gap_flow(u, r, gap):
     return (u * 2 * math.pi * r).sum(axis=0) * gap / u.shape[0]
 
 
-def valve_fields(valve, case_dir, log, settled: bool, design, settings, developed) -> dict:
+def valve_fields(valve, case_dir, log, settled: bool, design, developed) -> dict:
     """What a solved valve case gives, read from its folder: the fields of
     :class:`mrshock.cfd.valve.CfdResult` but the run's own (wall time, case folder, settings).
 
@@ -43,7 +43,6 @@ def valve_fields(valve, case_dir, log, settled: bool, design, settings, develope
     settled : bool
         Whether the settling criterion stopped the run (:class:`mrshock.cfd.foam.Settling`).
     design : Design
-    settings : CfdSettings
     developed : callable
         mean gap velocity [m/s] -> AnnulusResult: fully developed flow in the orifice annulus
         on the same radial cells (:func:`mrshock.cfd.annulus.run_annulus`), the reference of

@@ -31,9 +31,8 @@ Geometry and what we assumed where the paper (Fig. 2-4) is silent:
 - P_2 of Eq 37 is the mixed-out pressure at the outlet (:func:`.post.mixed_out_pressure`).
 
 In compression the total loss coefficient is split into the handbook's three terms from the
-computed fields (:func:`.post.loss_terms`), and the entry length is also read the way the paper reads
-it from its Fig. 5a: where the axial pressure gradient has reached the fully developed one.
-
+computed fields (:func:`.post.loss_terms`), and the entry length is also read the way the paper
+reads it from its Fig. 5a: where the axial pressure gradient has reached the fully developed one.
 
 The steps are modules: the block layout (:mod:`.mesh`), the dictionaries
 (:mod:`.dictionary`, :mod:`.case`), running OpenFOAM (:mod:`.foam`) and reading the fields
@@ -181,7 +180,7 @@ def run_valve(
             case_dir=case / "developed",
         )
 
-    fields = valve_fields(valve, case, log, settling.settled, design, settings, developed)
+    fields = valve_fields(valve, case, log, settling.settled, design, developed)
     return CfdResult(**fields, wall_time=wall, case_dir=case, settings=settings)
 
 
