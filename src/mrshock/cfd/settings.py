@@ -19,7 +19,7 @@ the valve that the jet does not feel the outlet:
   the monitored quantities, inlet pressure (the pressure drop: the outlet pressure is fixed)
   and orifice flow (the flow split), each vary by less than ``settle_tolerance`` relative
   (max - min over |mean|) over the last ``settle_window`` iterations
-  (:class:`mrshock.cfd.valve.Settling`); the residual criterion alone is not reached where the
+  (:class:`mrshock.cfd.foam.Settling`); the residual criterion alone is not reached where the
   p residual stalls.
 - ``turbulence`` ("realizableKE"): realizable k-epsilon in the chambers with the gaps laminar (k
   and epsilon held at laminar values in the gap cells), as the paper's Fluent set-up; or
