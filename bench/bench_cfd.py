@@ -12,7 +12,9 @@ bypass loss vs the handbook's recoil terms, the lift that gives the paper's spli
 compression case with it seated; mesh convergence of the compression loss coefficient and its
 terms on three meshes (observed order, Richardson estimate); wall times with ratios against the
 handbook estimate and the coarse mesh. Exits non-zero when a check fails. Takes about 15
-minutes on 2 cores (the 27-cell mesh alone about 4).
+minutes on 2 idle cores (the 27-cell mesh alone about 4), and an hour or more on a shared
+machine: with the rebound relaxation 0.5 the recoil-valve runs at 1.1 and 1.25 mm go to the
+3000-iteration cap without settling (inlet pressure varying about 6 %; 1.0 mm converges).
 """
 
 from __future__ import annotations
@@ -264,8 +266,9 @@ def main() -> int:
             f"handbook bypass with the valve {hb_bypass:.3f}"
         )
         print(
-            f"    dP {rv.pressure_drop / 1e6:.4f} MPa, converged {rv.converged}, window "
-            f"{rv.averaging_window}, {time.perf_counter() - t:.1f} s"
+            f"    dP {rv.pressure_drop / 1e6:.4f} MPa (inlet pressure std "
+            f"{100 * rv.pressure_drop_std / rv.pressure_drop:.2f} %), converged {rv.converged}, "
+            f"window {rv.averaging_window}, {time.perf_counter() - t:.1f} s"
         )
         added = ks_rv["losses.bypass_rebound"] - k_plain_b
         check(
