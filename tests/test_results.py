@@ -21,13 +21,14 @@ import pytest
 import mrshock
 from mrshock.analysis import compare
 from mrshock.analysis.synthetic import Noise, StrokeHistory, synthetic_trace
-from mrshock.cfd import cfd_settings, loss_coefficients
+from mrshock.cfd import cfd_settings
 from mrshock.cfd.valve import CfdResult
 from mrshock.coil import coil_rating
 from mrshock.errors import InputError, RangeError
 from mrshock.export.jsbsim import gear_tables
 from mrshock.export.strut import strut_state
 from mrshock.identification import apply_parameters, identify
+from mrshock.losses.handbook import handbook_loss_coefficients
 from mrshock.magnetics.analysis import FieldCurveResult, fit_field_curve
 from mrshock.magnetics.circuit import circuit_field
 from mrshock.results import Result, design_changes
@@ -125,8 +126,8 @@ def results(kang, trace, identification):
         "CoilRating": coil_rating(kang, [0.5, 1.0, 1.5]),
         "GearTables": gear_tables(kang, "kang2021"),
         "CfdResult": cfd_result(kang),
-        "HandbookResult": loss_coefficients(kang, 1.33, "rebound", method="handbook"),
-        "HandbookPath": loss_coefficients(kang, 2.5, method="handbook").paths["orifice"],
+        "HandbookResult": handbook_loss_coefficients(kang, 1.33, "rebound"),
+        "HandbookPath": handbook_loss_coefficients(kang, 2.5).paths["orifice"],
         "DropSummary": drop.summary,
         "DropResult": drop,
         "StrutState": strut_state(kang, "kang2021", [0.0, 0.05], [1.0, -1.0], 1.0),
@@ -252,8 +253,8 @@ def test_identification_field_scale_round_trip(kang):
 
 
 def test_handbook_round_trip(kang):
-    comp = loss_coefficients(kang, 2.5, "compression", method="handbook")
-    reb = loss_coefficients(kang, 1.33, "rebound", method="handbook")
+    comp = handbook_loss_coefficients(kang, 2.5, "compression")
+    reb = handbook_loss_coefficients(kang, 1.33, "rebound")
     d = kang.updated(design_changes(comp, reb))
     assert d.losses.orifice_compression == comp.paths["orifice"].total
     assert d.losses.orifice_rebound == reb.paths["orifice"].total
@@ -287,7 +288,7 @@ def test_field_curve_without_a_fit_has_no_changes(kang):
 def test_results_of_different_fields_merge(kang):
     merged = design_changes(
         field_result(kang),
-        loss_coefficients(kang, 2.5, method="handbook"),
+        handbook_loss_coefficients(kang, 2.5),
         cfd_result(kang, "rebound"),
     )
     assert set(merged) == {
@@ -299,7 +300,7 @@ def test_results_of_different_fields_merge(kang):
 
 
 def test_a_path_set_by_two_results_is_an_error_naming_it(kang, identification):
-    hb = loss_coefficients(kang, 2.5, method="handbook")
+    hb = handbook_loss_coefficients(kang, 2.5)
     with pytest.raises(InputError, match=r"losses\.orifice_compression.*HandbookResult.*CfdResult"):
         design_changes(hb, cfd_result(kang))
     refit = dataclasses.replace(identification)

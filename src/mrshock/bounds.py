@@ -331,9 +331,7 @@ def check_curve(curve, field: str, x_name: str, y_name: str) -> None:
 
 
 def _check_curve(curve, field: str, x_name: str, y_name: str) -> None:
-    from .curves import PolynomialCurve
-
-    polynomial = isinstance(curve, PolynomialCurve)
+    polynomial = curve.kind == "polynomial"  # a curves.PolynomialCurve, else a TableCurve
 
     def shown(value, scale, unit):
         return f"{value / scale:g} {unit}"

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -20,7 +19,7 @@ import numpy as np
 from . import schema
 from .bounds import check_curve
 from .curves import Curve, PolynomialCurve, read_curve, read_range, validate_curve, write_curve
-from .errors import DesignError, SolverError
+from .errors import DesignError
 from .field import GEOMETRIC_KINDS, GeometricField
 from .fluid import MRFluid
 from .geometry import LENGTH_FIELDS, Coil, Geometry
@@ -38,6 +37,11 @@ RIG_SECTIONS = ("masses", "gas", "strut", "tire")
 
 #: How a design's loss coefficients are given: as numbers, or computed by the handbook estimate.
 LOSS_KINDS = ("numbers", "handbook")
+#: The computed loss kinds: kind -> function(Design) -> LossCoefficients with the numbers filled
+#: in. The handbook estimate (:func:`mrshock.losses.handbook.handbook_losses`) registers itself
+#: here when imported (``import mrshock`` imports it): it evaluates the valve model, a layer
+#: above this one, so this layer calls it without importing it.
+LOSS_RESOLVERS: dict = {}
 
 
 #: Schema of the stroke speeds the handbook estimate is evaluated at.
@@ -67,7 +71,8 @@ class LossCoefficients:
         ratio by Eq 12; Table 1 lists 95.98, which Eq 12 reproduces.
     kind : str
         ``"numbers"`` (the default): the three coefficients as given. ``"handbook"``: computed
-        from the geometry and fluid by the handbook estimate (:func:`handbook_losses`) whenever
+        from the geometry and fluid by the handbook estimate
+        (:func:`mrshock.losses.handbook.handbook_losses`) whenever
         the design is built, so they follow every change of the design.
     compression_velocity, rebound_velocity : float
         Stroke speeds [m/s] the handbook estimate is evaluated at (default the paper's CFD
@@ -119,9 +124,9 @@ class Design:
         unknown = set(self.settings) - set(SOLVER_SECTIONS)
         if unknown:
             raise DesignError(sorted(unknown)[0], "section", f"one of {list(SOLVER_SECTIONS)}")
-        if self.losses.kind == "handbook":
+        if self.losses.kind != "numbers":
             # frozen: the computed coefficients are part of the value, set once here
-            object.__setattr__(self, "losses", handbook_losses(self))
+            object.__setattr__(self, "losses", LOSS_RESOLVERS[self.losses.kind](self))
 
     def at_temperature(self, temperature: float, field: str = "temperature") -> Design:
         """This design with its fluid at T [K] (:meth:`MRFluid.at_temperature`); handbook loss
@@ -216,88 +221,6 @@ class Design:
             yield f"losses.{name}", getattr(self.losses, name)
         if self.losses.friction_factor_reynolds is not None:
             yield "losses.friction_factor_reynolds", self.losses.friction_factor_reynolds
-
-
-def _handbook_key(design: Design) -> tuple:
-    import json
-
-    k = design.losses
-    return (
-        design.geometry,
-        design.fluid,
-        json.dumps(design.settings.get("cfd", {}), sort_keys=True, default=str),
-        k.friction_factor_reynolds,
-        k.compression_velocity,
-        k.rebound_velocity,
-    )
-
-
-_HANDBOOK_CACHE: dict = {}
-_HANDBOOK_CACHE_SIZE = 4096
-
-#: Fixed-point iterations of the rebound flow split and the handbook coefficients, and their
-#: relative tolerance.
-_HANDBOOK_ITERATIONS, _HANDBOOK_TOLERANCE = 50, 1e-10
-
-
-def handbook_losses(design: Design) -> LossCoefficients:
-    """The design's loss coefficients by the handbook estimate (``[losses] kind = "handbook"``).
-
-    Compression: :func:`mrshock.cfd.handbook.handbook_loss_coefficients` at
-    ``compression_velocity``, all flow through the orifice. Rebound: at ``rebound_velocity`` the
-    flow split (Eq 24, at 0 A) depends on the coefficients and the coefficients on the flow
-    split, so both are iterated to a fixed point from the compression coefficient (converges in
-    a few steps: the handbook terms vary slowly with the flow rate). Cached in memory by the
-    inputs (geometry, fluid, ``[cfd]`` section, speeds).
-
-    The handbook estimate lives in the CFD package (a solver layer above this one); it needs only
-    ``fluids`` and scipy and is imported here when first used. See the handbook's own docstring
-    for what it counts and its limits (its laminar contraction term, for one).
-    """
-    key = _handbook_key(design)
-    cached = _HANDBOOK_CACHE.get(key)
-    if cached is not None:
-        return cached
-    from .cfd.handbook import handbook_loss_coefficients
-
-    k = design.losses
-    # the compression estimate reads no loss coefficient: zeros only make the trial valid
-    numbers = dataclasses.replace(
-        k, kind="numbers", orifice_compression=0.0, orifice_rebound=0.0, bypass_rebound=0.0
-    )
-    trial = dataclasses.replace(design, losses=numbers)
-    comp = handbook_loss_coefficients(trial, k.compression_velocity, "compression")
-    k_oc = comp.paths["orifice"].total
-    k_or, k_br = k_oc, k_oc
-    for _ in range(_HANDBOOK_ITERATIONS):
-        trial = dataclasses.replace(
-            design,
-            losses=dataclasses.replace(
-                numbers, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
-            ),
-        )
-        reb = handbook_loss_coefficients(trial, k.rebound_velocity, "rebound")
-        new_or, new_br = reb.paths["orifice"].total, reb.paths["bypass"].total
-        done = math.isclose(new_or, k_or, rel_tol=_HANDBOOK_TOLERANCE) and math.isclose(
-            new_br, k_br, rel_tol=_HANDBOOK_TOLERANCE
-        )
-        k_or, k_br = new_or, new_br
-        if done:
-            break
-    else:
-        raise SolverError(
-            "losses.kind = handbook",
-            f"the rebound flow split did not settle in {_HANDBOOK_ITERATIONS} iterations "
-            f"(last sum k: orifice {k_or:.6g}, bypass {k_br:.6g})",
-            "try the three coefficients in [losses] instead (e.g. from `mrshock losses`)",
-        )
-    result = dataclasses.replace(
-        k, orifice_compression=k_oc, orifice_rebound=k_or, bypass_rebound=k_br
-    )
-    if len(_HANDBOOK_CACHE) >= _HANDBOOK_CACHE_SIZE:
-        _HANDBOOK_CACHE.clear()
-    _HANDBOOK_CACHE[key] = result
-    return result
 
 
 # --------------------------------------------------------------------------------------------------
@@ -403,7 +326,7 @@ def design_from_dict(data: Mapping, origin: str = "design") -> Design:
 
 
 def load_design(source: str | Path) -> Design:
-    """Read a design: a built-in design name (``"kang2021"``, :data:`mrshock.designs.BUILTIN`) or
+    """Read a design: a built-in design name (``"kang2021"``, :data:`BUILTIN_DESIGNS`) or
     the path of a TOML design file (units as strings), as the command line's DESIGN argument.
 
     Raises
@@ -413,9 +336,7 @@ def load_design(source: str | Path) -> Design:
         fields, bad units, invalid or inconsistent values; the message names the field, the value
         and what was expected.
     """
-    from .designs import BUILTIN
-
-    if isinstance(source, str) and source in BUILTIN:
+    if isinstance(source, str) and source in BUILTIN_DESIGNS:
         return _builtin(source)
     path = Path(source)
     try:
@@ -424,9 +345,14 @@ def load_design(source: str | Path) -> Design:
         raise DesignError(
             "design file",
             str(path),
-            f"a built-in design name {list(BUILTIN)} or a readable TOML file ({exc.strerror})",
+            f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file "
+            f"({exc.strerror})",
         ) from None
     return _from_toml(text, str(path), path.stem)
+
+
+#: Names of the built-in designs: files ``<name>.toml`` in :mod:`mrshock.designs`.
+BUILTIN_DESIGNS = ("kang2021", "kang2021_circuit")
 
 
 @functools.cache
@@ -491,9 +417,7 @@ def save_design(design: Design, path: str | Path, based_on: str | Path | None = 
     ``based_on``: the design file (a path, or a built-in design's name) the design came from; its
     comments and layout are kept and only the values that changed are rewritten
     (:func:`mrshock.schema.write_toml`)."""
-    from .designs import BUILTIN
-
-    if isinstance(based_on, str) and based_on in BUILTIN:
+    if isinstance(based_on, str) and based_on in BUILTIN_DESIGNS:
         based_on = _builtin_text(based_on)
     elif based_on is not None:
         based_on = Path(based_on).read_text(encoding="utf-8")
@@ -518,7 +442,6 @@ __all__ = [
     "as_design",
     "design_from_dict",
     "design_to_dict",
-    "handbook_losses",
     "load_design",
     "registry",
     "save_design",

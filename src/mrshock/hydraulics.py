@@ -441,8 +441,10 @@ def friction_factor_reynolds(design) -> float:
     )
 
 
-def loss_coefficients(design, viscosity=None) -> dict[str, float]:
-    """C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4 [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6].
+def valve_coefficients(design, viscosity=None) -> dict[str, float]:
+    """The valve coefficients C1..C5 of a design (Eq 10, 11, 20, 22, 23) in SI: C1, C4
+    [Pa s/m^3]; C2, C3, C5 [Pa s^2/m^6]. (The loss coefficients sum k they are built from are
+    the design's :class:`~mrshock.design.LossCoefficients`.)
 
     ``viscosity`` [Pa s] (float or ndarray), if given, replaces the fluid's plastic viscosity in
     C1 and C4 (a viscosity that varies with the field); they are then arrays of its shape.
@@ -503,7 +505,7 @@ def valve_constants(design, losses: str = "total") -> ValveConstants:
     Cached per design object (a Design is immutable).
     """
     g, f = design.geometry, design.fluid
-    c = loss_coefficients(design)
+    c = valve_coefficients(design)
     if losses == "major":
         c["C2"] = c["C3"] = c["C5"] = 0.0
     values = dict(
@@ -528,7 +530,7 @@ def valve_constants_rows(design, losses, viscosity) -> np.ndarray:
     C1 (Eq 10), C4 (Eq 22) and Yang's c (Eq 14); the rest is :func:`valve_constants`'.
     """
     mu = np.asarray(viscosity, dtype=float)
-    c = loss_coefficients(design, mu)
+    c = valve_coefficients(design, mu)
     rows = np.empty((*mu.shape, len(ValveConstants._fields)))
     rows[...] = np.array(valve_constants(design, losses))
     fields = ValveConstants._fields
