@@ -126,7 +126,11 @@ def test_valve_case_files_and_patches():
             assert re.search(rf"^    {name}\n    {{", case.files[f"0/{field}"], re.M)
     strut = re.search(r"strut\n    \{\n([^}]*)\}", case.files["0/U"]).group(1)
     assert "uniform (1.33 0 0)" in strut
-    assert re.search(r"^        U\s+0.5;", case.files["system/fvSolution"], re.M)
+    # with a recoil valve rebound settles relaxed as compression (0.8, 0.7); through the open
+    # bypass only at 0.5 (cfd.case.relaxation)
+    assert re.search(r"^        U\s+0.8;", case.files["system/fvSolution"], re.M)
+    open_bypass = valve_case(d, cfd_settings(d), "rebound", 1.33)
+    assert re.search(r"^        U\s+0.5;", open_bypass.files["system/fvSolution"], re.M)
     assert "laminar_bypass" in case.files["constant/fvOptions"]
     # Eq 5: all of Q = A_p |s_dot| enters as the uniform inflow
     assert case.flow_rate == pytest.approx(d.geometry.piston_area * 1.33, rel=1e-12)

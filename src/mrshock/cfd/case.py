@@ -17,10 +17,22 @@ LAMINAR_NUT_RATIO = 1e-3
 C_MU = 0.09
 #: Under-relaxation of U and of k, epsilon in compression.
 COMPRESSION_RELAXATION = (0.8, 0.7)
-#: Under-relaxation of U and of k, epsilon in rebound. With 0.8, 0.7 the rebound case (jets
-#: from two annular exits) falls into a limit cycle: p residual about 1.2e-2 and inlet pressure
-#: varying by 2.5e-3 relative however long it runs.
+#: Under-relaxation of U and of k, epsilon in rebound through the open bypass (no recoil valve
+#: drawn). With 0.8, 0.7 that case (jets from two annular exits) falls into a limit cycle: p
+#: residual about 1.2e-2 and inlet pressure varying by 2.5e-3 relative however long it runs.
+#: With a recoil valve drawn the rebound case takes :data:`COMPRESSION_RELAXATION`: at 0.5 the
+#: 1.1 and 1.25 mm lifts did not settle in 3000 iterations (inlet pressure varying 5.7 and
+#: 6.3 %), at 0.8, 0.7 the 1.1 mm lift converges in 571.
 REBOUND_RELAXATION = (0.5, 0.5)
+
+
+def relaxation(mode: str, recoil_valve_lift) -> tuple[float, float]:
+    """Under-relaxation (U; k and epsilon) of a valve case: :data:`REBOUND_RELAXATION` in
+    rebound through the open bypass, else :data:`COMPRESSION_RELAXATION`."""
+    if mode == "rebound" and recoil_valve_lift is None:
+        return REBOUND_RELAXATION
+    return COMPRESSION_RELAXATION
+
 
 #: The patch names of the valve layout and their boundary roles (:func:`field_files`).
 _VALVE_ROLES = {
@@ -329,7 +341,7 @@ def valve_case(design, settings, mode: str, stroke_speed: float) -> ValveCase:
             nu,
             residual=settings.residual,
             monitor_zone="orifice",
-            relaxation=REBOUND_RELAXATION if mode == "rebound" else COMPRESSION_RELAXATION,
+            relaxation=relaxation(mode, settings.recoil_valve_lift),
         )
     )
     roles = {name: _VALVE_ROLES[name] for name in layout.patch_names()}

@@ -6,8 +6,9 @@ simpleFoam (SIMPLEC), realizable k-epsilon (C2 1.9, sigma_k 1.0, sigma_eps 1.2) 
 with the orifice and bypass laminar (k, epsilon held at nu_t/nu = 1e-3 in their cells: Fluent's
 laminar zones), second-order upwind momentum (linearUpwind), first-order upwind k and epsilon,
 least-squares gradients, 15 cells across the gaps. U, k, epsilon are under-relaxed 0.8, 0.7 in
-compression and 0.5, 0.5 in rebound (``case.REBOUND_RELAXATION``: with 0.8 the two annular jets
-hold the run in a limit cycle). The run stops as converged when the p residual is below 1e-5
+compression and with a recoil valve drawn, 0.5, 0.5 in rebound through the open bypass
+(``case.relaxation``: with 0.8 its two annular jets hold the run in a limit cycle, while with
+the recoil valve 0.5 keeps it from settling). The run stops as converged when the p residual is below 1e-5
 or when the monitored quantities, inlet pressure and orifice flow, each vary by less than
 1e-4 relative over 200 iterations (:class:`.foam.Settling`, ``[cfd] settle_tolerance``,
 ``settle_window``); where it does not settle within the iteration cap, fields and inlet
