@@ -13,8 +13,9 @@ compression case with it seated; mesh convergence of the compression loss coeffi
 terms on three meshes (observed order, Richardson estimate); wall times with ratios against the
 handbook estimate and the coarse mesh. Exits non-zero when a check fails. Takes about 15
 minutes on 2 idle cores (the 27-cell mesh alone about 4), and an hour or more on a shared
-machine: with the rebound relaxation 0.5 the recoil-valve runs at 1.1 and 1.25 mm go to the
-3000-iteration cap without settling (inlet pressure varying about 6 %; 1.0 mm converges).
+machine. The recoil-valve runs are relaxed 0.8/0.7 (`cfd.case.relaxation`): 1.1 and 1.25 mm
+converge in about 570 iterations, 1.0 mm goes to the 3000-iteration cap (inlet pressure varying
+about 5 %; it converges at the open bypass's 0.5).
 """
 
 from __future__ import annotations
