@@ -859,6 +859,18 @@ def peak_quantity(code, y, obs):
 
 
 @jitable
+def middle_is_peak(ya, o0, yb, o1, yc, o2):
+    """True if a peak quantity (``PEAK_*``) has a local maximum at the middle of three accepted
+    states ``ya``, ``yb``, ``yc`` (observed as ``o0``, ``o1``, ``o2``): the cheap test that lets
+    most steps skip :func:`peaks_between_steps` (whose call alone cost 15 % of a batch drop)."""
+    for code in range(7):
+        q1 = peak_quantity(code, yb, o1)
+        if q1 >= peak_quantity(code, ya, o0) and q1 > peak_quantity(code, yc, o2):
+            return True
+    return False
+
+
+@jitable
 def parabola_vertex(t0, q0, t1, q1, t2, q2):
     """(time, value) of the vertex of the parabola through three samples, (t1, -inf) if it
     opens upward (no maximum)."""
@@ -1110,20 +1122,21 @@ def integrate_adaptive(
             )
         first_open = summary["first_compression_done"] == 0.0
         status = observe(y_new, obs[i_new], prm, summary)
-        steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
-        peaks_between_steps(
-            steps3,
-            obs[i_prev],
-            obs[i_now],
-            obs[i_new],
-            first_open,
-            cmd,
-            prm,
-            k,
-            tau_table,
-            scratch,
-            summary,
-        )
+        if t_prev >= 0.0 and middle_is_peak(y_prev, obs[i_prev], y, obs[i_now], y_new, obs[i_new]):
+            steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
+            peaks_between_steps(
+                steps3,
+                obs[i_prev],
+                obs[i_now],
+                obs[i_new],
+                first_open,
+                cmd,
+                prm,
+                k,
+                tau_table,
+                scratch,
+                summary,
+            )
         for j in range(N_STATE):
             y_prev[j] = y[j]
             f_prev[j] = stages[0, j]
