@@ -520,6 +520,30 @@ def test_batch_matches_single_runs(design, rig):
     assert masses["peak_stroke [m]"].iloc[0] < masses["peak_stroke [m]"].iloc[1]
 
 
+def test_adaptive_batch_equals_single_runs_bit_for_bit(design, rig):
+    """A batch keeps no trace but takes the single run's steps (the same first step, from the
+    stable step of the rig with the drop's masses): every reported number is the single run's to
+    the bit, but the largest energy residual, which the single run also checks at its trace rows
+    (interpolated states) and the batch at every tenth step only, so it is no larger."""
+    speeds = np.array([1.5, 2.5, 3.3])
+    currents = np.array([0.0, 0.5, 1.5])
+    masses = np.array([190.0, rig.sprung_mass, 270.0])
+    table = simulate_drops(
+        design, rig, sink_speed=speeds, current=currents, sprung_mass=masses, duration=0.4
+    )
+    for j in range(3):
+        one = simulate_drop(
+            design,
+            rig.updated(sprung_mass=float(masses[j])),
+            sink_speed=speeds[j],
+            current=currents[j],
+            duration=0.4,
+        ).summary
+        for key in table.columns.drop(["current [A]", "energy_residual_relative [-]"]):
+            assert table[key].iloc[j] == one[key], key
+        assert table["energy_residual_relative [-]"].iloc[j] <= one["energy_residual_relative [-]"]
+
+
 @settings(max_examples=8, deadline=None)
 @given(v=st.floats(1.0, 3.2), dv=st.floats(0.05, 0.5), current=st.floats(0.0, 1.5))
 def test_peak_stroke_grows_with_sink_speed(design, rig, v, dv, current):

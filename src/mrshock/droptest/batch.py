@@ -151,7 +151,7 @@ def simulate_drops(
         check_time_step(design, rig, losses, float(time_step))
         dts[:] = float(time_step)
     else:
-        dts[:] = batch_time_steps(run.stable_step, rig, ms_b, mu_b)
+        dts[:] = batch_time_steps(design, rig, losses, ms_b, mu_b)
     adaptive = time_step is None and ctrl is None
     check_run_size(design, rig, losses, float(np.min(dts)), duration)
     steps = np.rint(duration / dts).astype(np.int64)

@@ -104,23 +104,25 @@ def kernel_parameters(design, rig: Rig, losses="total"):
     return prm, k, tau
 
 
-def step_limits(design, rig: Rig, losses="total"):
+def step_limits(design, rig: Rig, losses="total", masses=None):
     """{rig attribute: the largest step [s] it allows}: RK4 resolves each contact spring and the
     tire (omega dt <= 0.25, omega = sqrt(k / m)), stays stable on each damper (c dt / m <= 2,
     RK4's real stability limit being 2.79; the snubber's lambda delta at the pad's compression
     under the gas preload) and on the smoothed yield and friction jump, whose slope
-    (F_y,max + F_c) / v_eps acts as a damper on the reduced mass."""
+    (F_y,max + F_c) / v_eps acts as a damper on the reduced mass. ``masses``: (sprung, unsprung)
+    [kg] arrays in place of the rig's (a batch), giving arrays of limits equal to the rig's
+    with those masses."""
     from ..valve import damping_force_eq3, valve_point
 
-    ms, mu = rig.sprung_mass, rig.unsprung_mass
+    ms, mu = (rig.sprung_mass, rig.unsprung_mass) if masses is None else masses
     m_red = ms * mu / (ms + mu)
     limits = {
-        "stop_stiffness": 0.25 / math.sqrt(rig.stop_stiffness / m_red),
-        "top_stop_stiffness": 0.25 / math.sqrt(rig.top_stop_stiffness / m_red),
+        "stop_stiffness": 0.25 / np.sqrt(rig.stop_stiffness / m_red),
+        "top_stop_stiffness": 0.25 / np.sqrt(rig.top_stop_stiffness / m_red),
     }
     # the tire's slope at its reference point, k' = p F_ref / d_ref, on the unsprung mass
     k_tire = rig.tire_exponent * rig.tire_reference_force / rig.tire_reference_deflection
-    limits["tire_reference_force"] = 0.25 / math.sqrt(k_tire / mu)
+    limits["tire_reference_force"] = 0.25 / np.sqrt(k_tire / mu)
     # the stops' Hunt-Crossley damping lambda delta at 1 mm, and for the snubber at least at its
     # compression under the gas preload
     c_top = rig.top_stop_damping * max(1e-3, -top_out_stroke(design, rig))
@@ -256,13 +258,13 @@ def integrator(method, time_step, constant_current):
     return method
 
 
-def batch_time_steps(base, rig, ms, mu):
-    """Stable step per drop: :func:`stable_time_step` of the rig, scaled down with the reduced mass
-    where a drop's masses make it lighter (both limits grow with the reduced mass). Batches keep
-    no trace, so the step need not divide a sample period. ``base``: the rig's stable step [s]."""
-    m_red = ms * mu / (ms + mu)
-    m_ref = rig.sprung_mass * rig.unsprung_mass / (rig.sprung_mass + rig.unsprung_mass)
-    return base * np.minimum(m_red / m_ref, 1.0)
+def batch_time_steps(design, rig, losses, ms, mu):
+    """Stable step per drop [s]: :func:`stable_time_step` of the rig with each drop's masses
+    ``ms``, ``mu`` [kg] (arrays), to the bit, so that a batch drop starts from the step (and at
+    constant current takes the steps) of the single run on that rig. Batches keep no trace, so
+    the step need not divide a sample period."""
+    limits = step_limits(design, rig, losses, masses=(ms, mu))
+    return np.minimum.reduce(np.broadcast_arrays(MAX_TIME_STEP, *limits.values()))
 
 
 def sample_divisor(dt, sample_rate):
