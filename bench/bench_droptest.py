@@ -138,7 +138,11 @@ def main():
         f"{(t_api - t_rowless) * 1e3:.2f} ms, Python set-up and result "
         f"{(t_rowless - t_kernel) * 1e3:.2f} ms"
     )
-    print(f"  the same drop in a batch: max rel. error {err_batch:.1e}")
+    same = np.array_equal(our_values(table.iloc[0]), our_values(res.summary))
+    print(
+        f"  the same drop in a batch: max rel. error {err_batch:.1e} "
+        f"({'equal to the single run bit for bit' if same else 'NOT equal to the single run'})"
+    )
     ivp = {}
     for method in ("LSODA", "DOP853", "Radau"):
         rtol, seconds, err = equal_accuracy_ivp(
