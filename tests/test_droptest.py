@@ -1061,3 +1061,17 @@ def test_batch_threads_equal_one_thread(design, rig):
         one = simulate_drops(design, rig, **kw, **extra, workers=1)
         two = simulate_drops(design, rig, **kw, **extra, workers=2, chunk=1)
         assert np.array_equal(one.to_numpy(), two.to_numpy())
+
+
+def test_batch_threads_default_to_the_free_cores(monkeypatch):
+    """A large batch runs on as many threads as cores are free (a thread on a busy core only adds
+    switching), a small one on one; a given count is kept, a count below 1 refused."""
+    from mrshock.droptest import batch
+
+    for free in (1, 2):
+        monkeypatch.setattr(batch, "free_cores", lambda free=free: free)
+        assert batch._worker_count(None, 10_000) == free
+        assert batch._worker_count(None, 999) == 1
+        assert batch._worker_count(3, 10_000) == 3
+    with pytest.raises(InputError, match="workers"):
+        batch._worker_count(0, 10_000)

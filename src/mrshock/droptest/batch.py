@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .._jit import compile_kernel
+from .._jit import compile_kernel, free_cores
 from ..errors import InputError, RangeError
 from ..inputs import finite_array
 from . import dynamics as dy
@@ -41,10 +41,12 @@ def default_chunk(n):
 
 
 def _worker_count(workers, n):
-    import os
-
+    """Threads for a batch of ``n`` drops: ``workers``, or by default the free cores
+    (:func:`mrshock._jit.free_cores`) for 1000 drops or more, else 1 (a thread on a busy core
+    only adds switching: 10,000 drops took 8.9 s on 2 threads against 8.4 s on 1 with the other
+    core busy)."""
     if workers is None:
-        return (os.cpu_count() or 1) if n >= 1000 else 1
+        return free_cores() if n >= 1000 else 1
     if int(workers) < 1:
         raise InputError("workers", workers, "a whole number >= 1")
     return int(workers)
@@ -76,7 +78,7 @@ def simulate_drops(
     ``unsprung_mass`` [kg] overriding the rig's. ``rig`` may be a list of rigs (one per drop).
     ``progress=True`` shows a rich progress bar, advanced after each chunk. ``workers``:
     threads to run the chunks of ``chunk`` drops on, each taking the next chunk when it is done
-    (default: every core for batches of 1000 drops or more, else 1). ``chunk`` defaults to a
+    (default: the free cores for batches of 1000 drops or more, else 1). ``chunk`` defaults to a
     fiftieth of the batch (1 to 250 drops), so the bar moves in about 50 real steps.
     """
     import pandas as pd
