@@ -34,15 +34,18 @@ _JITABLE: list = []
 _COMPILED: dict = {}
 
 
-def jitable(fn=None, *, compiled=None):
+def jitable(fn=None, *, compiled=None, inline=False):
     """Mark ``fn`` as a pure-arithmetic function that compiled kernels may call. Returns ``fn``.
 
     ``compiled``, if given, is the scalar form numba compiles in its place (for the array-or-scalar
-    helpers below); otherwise numba compiles ``fn`` itself.
+    helpers below); otherwise numba compiles ``fn`` itself. ``inline=True``: numba inlines it into
+    each caller (its IR, ``inline="always"``), for the few functions of a kernel's inner loop whose
+    call costs more than their work.
     """
 
     def mark(f):
         f._mrshock_compiled = compiled
+        f._mrshock_inline = inline
         _JITABLE.append(f)
         return f
 
@@ -117,7 +120,10 @@ def _register(numba_extending):
         if getattr(fn, "_mrshock_registered", False):
             continue
         if fn._mrshock_compiled is None:
-            numba_extending.register_jitable(fn)
+            if fn._mrshock_inline:
+                numba_extending.register_jitable(inline="always")(fn)
+            else:
+                numba_extending.register_jitable(fn)
         else:
             impl = fn._mrshock_compiled
             numba_extending.overload(fn, strict=False)(lambda *args, _impl=impl: _impl)

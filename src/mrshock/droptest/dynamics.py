@@ -296,7 +296,7 @@ def smoothed_sign(x, scale):
     return 0.0
 
 
-@jitable
+@jitable(inline=True)
 def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
     """Strut force components at one state.
 
@@ -791,7 +791,7 @@ DP_E = np.array(
 MIN_ADAPTIVE_STEP = 1e-10
 
 
-@jitable
+@jitable(inline=True)
 def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs, obs_new):
     """One Dormand-Prince step of size ``h`` from ``y`` (``stages[0]`` its rates): the
     fifth-order result in ``y_new``, ``stages[6]`` the rates there, ``obs_new`` what is observed
