@@ -917,6 +917,35 @@ def test_energy_balance_property(design, rig, v, current, friction, ms):
         assert t[key].iloc[0] >= -1e-9
 
 
+def test_batch_plateau_target_uses_each_drops_masses(design, rig):
+    """The force plateau's default target is the force that absorbs the touchdown energy of the
+    drop's own masses: a batch drop with a sprung mass of its own holds the target the single
+    run on the rig with that mass holds (the same RK4 steps: the same numbers to rounding)."""
+    from mrshock.droptest.controllers import ForcePlateau
+
+    masses = np.array([190.0, 270.0])
+    table = simulate_drops(
+        design,
+        rig,
+        sink_speed=2.5,
+        sprung_mass=masses,
+        controller=ForcePlateau(),
+        duration=0.3,
+        time_step=1e-4,
+    )
+    for j, m in enumerate(masses):
+        one = simulate_drop(
+            design,
+            rig.updated(sprung_mass=float(m)),
+            sink_speed=2.5,
+            controller=ForcePlateau(),
+            duration=0.3,
+            time_step=1e-4,
+        ).summary
+        for key in ("peak_stroke [m]", "peak_strut_force [N]", "damper_dissipated [J]"):
+            assert table[key].iloc[j] == pytest.approx(one[key], rel=1e-12), key
+
+
 def test_far23_drop_test_runs_the_limit_and_reserve_drops(design, rig):
     """23.725(a) at W/S = 10 lb/ft^2 -> h = 0.2892 m, touchdown at sqrt(2 g h); 23.727 drops
     from 1.44 h, i.e. 1.2 x the sink speed."""

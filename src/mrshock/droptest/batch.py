@@ -162,9 +162,10 @@ def simulate_drops(
         cparams = np.zeros((n, 2))
         cparams[:, 0] = cur_b
     else:
-        enc = [ctrl.encode(rig, design, v) for v in v0]
-        kind, t_tab, i_tab = enc[0][0], enc[0][2], enc[0][3]
-        cparams = np.array([e[1] for e in enc])
+        kind, c0, t_tab, i_tab = ctrl.encode(rig, design, float(v0[0]))
+        cparams = np.tile(c0, (n, 1))
+        if kind == dy.CTRL_PLATEAU:  # the target force of each drop's speed and masses
+            cparams[:, 0] = ctrl.target(rig, v0, ms_b, mu_b)
     y0s = np.zeros((n, dy.N_STATE))
     y0s[:, 0] = s0
     y0s[:, 1] = v0

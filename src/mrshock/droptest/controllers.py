@@ -110,16 +110,20 @@ class ForcePlateau:
         lo, hi = current_range
         return f"force plateau, switching {lo:g}-{hi:g} A ({self.rebound_current:g} A in rebound)"
 
-    def target(self, rig, sink_speed) -> float:
+    def target(self, rig, sink_speed, sprung_mass=None, unsprung_mass=None):
+        """The target force [N] for a drop at ``sink_speed`` [m/s] on ``rig``, whose masses [kg]
+        ``sprung_mass`` and ``unsprung_mass`` (arrays, for a batch) may replace."""
         if self.target_force is not None:
             if not self.target_force > 0:
                 raise InputError("controller.target_force", self.target_force, "a force > 0 N")
             return float(self.target_force)
         if not 0 < self.stroke_fraction <= 1:
             raise InputError("controller.stroke_fraction", self.stroke_fraction, "0 < f <= 1")
+        ms = rig.sprung_mass if sprung_mass is None else sprung_mass
+        mu = rig.unsprung_mass if unsprung_mass is None else unsprung_mass
         st = self.stroke_fraction * rig.stroke_limit
-        kinetic = 0.5 * (rig.sprung_mass + rig.unsprung_mass) * sink_speed**2
-        return (kinetic + rig.sprung_load * st) / st
+        kinetic = 0.5 * (ms + mu) * sink_speed**2
+        return (kinetic + ms * rig.gravity * (1.0 - rig.lift_fraction) * st) / st
 
     def encode(self, rig, design, sink_speed):
         return (
