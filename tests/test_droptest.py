@@ -520,6 +520,30 @@ def test_batch_matches_single_runs(design, rig):
     assert masses["peak_stroke [m]"].iloc[0] < masses["peak_stroke [m]"].iloc[1]
 
 
+def test_adaptive_batch_equals_single_runs_bit_for_bit(design, rig):
+    """A batch keeps no trace but takes the single run's steps (the same first step, from the
+    stable step of the rig with the drop's masses): every reported number is the single run's to
+    the bit, but the largest energy residual, which the single run also checks at its trace rows
+    (interpolated states) and the batch at every tenth step only, so it is no larger."""
+    speeds = np.array([1.5, 2.5, 3.3])
+    currents = np.array([0.0, 0.5, 1.5])
+    masses = np.array([190.0, rig.sprung_mass, 270.0])
+    table = simulate_drops(
+        design, rig, sink_speed=speeds, current=currents, sprung_mass=masses, duration=0.4
+    )
+    for j in range(3):
+        one = simulate_drop(
+            design,
+            rig.updated(sprung_mass=float(masses[j])),
+            sink_speed=speeds[j],
+            current=currents[j],
+            duration=0.4,
+        ).summary
+        for key in table.columns.drop(["current [A]", "energy_residual_relative [-]"]):
+            assert table[key].iloc[j] == one[key], key
+        assert table["energy_residual_relative [-]"].iloc[j] <= one["energy_residual_relative [-]"]
+
+
 @settings(max_examples=8, deadline=None)
 @given(v=st.floats(1.0, 3.2), dv=st.floats(0.05, 0.5), current=st.floats(0.0, 1.5))
 def test_peak_stroke_grows_with_sink_speed(design, rig, v, dv, current):
@@ -893,6 +917,35 @@ def test_energy_balance_property(design, rig, v, current, friction, ms):
         assert t[key].iloc[0] >= -1e-9
 
 
+def test_batch_plateau_target_uses_each_drops_masses(design, rig):
+    """The force plateau's default target is the force that absorbs the touchdown energy of the
+    drop's own masses: a batch drop with a sprung mass of its own holds the target the single
+    run on the rig with that mass holds (the same RK4 steps: the same numbers to rounding)."""
+    from mrshock.droptest.controllers import ForcePlateau
+
+    masses = np.array([190.0, 270.0])
+    table = simulate_drops(
+        design,
+        rig,
+        sink_speed=2.5,
+        sprung_mass=masses,
+        controller=ForcePlateau(),
+        duration=0.3,
+        time_step=1e-4,
+    )
+    for j, m in enumerate(masses):
+        one = simulate_drop(
+            design,
+            rig.updated(sprung_mass=float(m)),
+            sink_speed=2.5,
+            controller=ForcePlateau(),
+            duration=0.3,
+            time_step=1e-4,
+        ).summary
+        for key in ("peak_stroke [m]", "peak_strut_force [N]", "damper_dissipated [J]"):
+            assert table[key].iloc[j] == pytest.approx(one[key], rel=1e-12), key
+
+
 def test_far23_drop_test_runs_the_limit_and_reserve_drops(design, rig):
     """23.725(a) at W/S = 10 lb/ft^2 -> h = 0.2892 m, touchdown at sqrt(2 g h); 23.727 drops
     from 1.44 h, i.e. 1.2 x the sink speed."""
@@ -1037,3 +1090,17 @@ def test_batch_threads_equal_one_thread(design, rig):
         one = simulate_drops(design, rig, **kw, **extra, workers=1)
         two = simulate_drops(design, rig, **kw, **extra, workers=2, chunk=1)
         assert np.array_equal(one.to_numpy(), two.to_numpy())
+
+
+def test_batch_threads_default_to_the_free_cores(monkeypatch):
+    """A large batch runs on as many threads as cores are free (a thread on a busy core only adds
+    switching), a small one on one; a given count is kept, a count below 1 refused."""
+    from mrshock.droptest import batch
+
+    for free in (1, 2):
+        monkeypatch.setattr(batch, "free_cores", lambda free=free: free)
+        assert batch._worker_count(None, 10_000) == free
+        assert batch._worker_count(None, 999) == 1
+        assert batch._worker_count(3, 10_000) == 3
+    with pytest.raises(InputError, match="workers"):
+        batch._worker_count(0, 10_000)

@@ -296,7 +296,7 @@ def smoothed_sign(x, scale):
     return 0.0
 
 
-@jitable
+@jitable(inline=True)
 def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
     """Strut force components at one state.
 
@@ -791,7 +791,7 @@ DP_E = np.array(
 MIN_ADAPTIVE_STEP = 1e-10
 
 
-@jitable
+@jitable(inline=True)
 def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs, obs_new):
     """One Dormand-Prince step of size ``h`` from ``y`` (``stages[0]`` its rates): the
     fifth-order result in ``y_new``, ``stages[6]`` the rates there, ``obs_new`` what is observed
@@ -856,6 +856,18 @@ def peak_quantity(code, y, obs):
     if code == PEAK_DAMPING:
         return obs["damping_force"]
     return obs["pressure_drop"]
+
+
+@jitable
+def middle_is_peak(ya, o0, yb, o1, yc, o2):
+    """True if a peak quantity (``PEAK_*``) has a local maximum at the middle of three accepted
+    states ``ya``, ``yb``, ``yc`` (observed as ``o0``, ``o1``, ``o2``): the cheap test that lets
+    most steps skip :func:`peaks_between_steps` (whose call alone cost 15 % of a batch drop)."""
+    for code in range(7):
+        q1 = peak_quantity(code, yb, o1)
+        if q1 >= peak_quantity(code, ya, o0) and q1 > peak_quantity(code, yc, o2):
+            return True
+    return False
 
 
 @jitable
@@ -1110,20 +1122,21 @@ def integrate_adaptive(
             )
         first_open = summary["first_compression_done"] == 0.0
         status = observe(y_new, obs[i_new], prm, summary)
-        steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
-        peaks_between_steps(
-            steps3,
-            obs[i_prev],
-            obs[i_now],
-            obs[i_new],
-            first_open,
-            cmd,
-            prm,
-            k,
-            tau_table,
-            scratch,
-            summary,
-        )
+        if t_prev >= 0.0 and middle_is_peak(y_prev, obs[i_prev], y, obs[i_now], y_new, obs[i_new]):
+            steps3 = (t_prev, y_prev, f_prev, t, y, stages[0], t_new, y_new, stages[6])
+            peaks_between_steps(
+                steps3,
+                obs[i_prev],
+                obs[i_now],
+                obs[i_new],
+                first_open,
+                cmd,
+                prm,
+                k,
+                tau_table,
+                scratch,
+                summary,
+            )
         for j in range(N_STATE):
             y_prev[j] = y[j]
             f_prev[j] = stages[0, j]
