@@ -203,7 +203,7 @@ def test_fit_of_data_from_another_model(kang):
         assert not g.on_bound
     for row in res.files:
         assert row["rms [% of peak], mrshock symmetric"] <= row["rms [% of peak], bingham"] + 0.5
-    s = res.summary()
+    s = res.to_record()
     assert s["files"][0]["peak force [N]"] > 0 and "all_files_rms [% of peak]" in s
     assert res.curves["mu"]["value"][1] > res.curves["mu"]["value"][0]  # mu(I) rises
 

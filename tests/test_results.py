@@ -30,7 +30,7 @@ from mrshock.export.strut import strut_state
 from mrshock.identification import apply_parameters, identify
 from mrshock.losses.handbook import handbook_loss_coefficients
 from mrshock.magnetics.analysis import FieldCurveResult, fit_field_curve
-from mrshock.magnetics.circuit import circuit_field
+from mrshock.magnetics.circuit import circuit, circuit_field
 from mrshock.results import Result, design_changes
 
 UNIT = "["  # a key carries its unit as "name [unit]"
@@ -116,6 +116,7 @@ def cfd_result(design, mode="compression") -> CfdResult:
 def results(kang, trace, identification):
     """One of every result type, by name."""
     comparison = compare(kang, trace, velocity=trace.stroke_velocity)
+    damper = _damper_fit(kang)
     drop = mrshock.simulate_drop(kang, "kang2021", impact_energy=1538.0, current=1.0)
     return {
         "Comparison": comparison,
@@ -131,12 +132,31 @@ def results(kang, trace, identification):
         "DropSummary": drop.summary,
         "DropResult": drop,
         "StrutState": strut_state(kang, "kang2021", [0.0, 0.05], [1.0, -1.0], 1.0),
+        "CircuitResult": circuit(kang, [0.0, 0.5, 1.0]),
+        "DamperIdentification": damper,
+        "GroupFit": damper.groups[0],
     }
+
+
+def _damper_fit(design):
+    """A damper fit of a 1 Hz, 10 mm sine test whose force is a Bingham damper (not the valve)."""
+    from mrshock.analysis.damper import identify_damper
+    from mrshock.trace import Trace
+
+    t = np.arange(0.0, 3.0, 2e-3)
+    x = 0.01 * np.sin(2 * np.pi * t)
+    v = 0.02 * np.pi * np.cos(2 * np.pi * t)
+    force = 4e4 * v + 600.0 * np.tanh(v / 2e-3)
+    trace = Trace(time=t, stroke=x, force=force, current=np.full(t.size, 0.5), source="sine.csv")
+    return identify_damper(
+        design, [trace], ("mu", "tau_y"), valve="symmetric", bootstrap=0, baselines=("bingham",)
+    )
 
 
 NAMES = (
     "Comparison WindowMetrics MaxError Identification FieldCurveResult CoilRating GearTables "
-    "CfdResult HandbookResult HandbookPath DropSummary DropResult StrutState"
+    "CfdResult HandbookResult HandbookPath DropSummary DropResult StrutState CircuitResult "
+    "DamperIdentification GroupFit"
 ).split()
 
 

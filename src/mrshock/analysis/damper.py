@@ -53,13 +53,14 @@ sub-stepped so that |s_dot| h / delta <= 0.2, in one numba kernel.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from .._jit import compile_kernel, jitable
 from ..errors import InputError
 from ..hydraulics import flow_rate_eq5, valve_coefficients
+from ..results import Result, quantity
 from ..valve import (
     compression_pressure_drop_eq15,
     damping_force_eq3,
@@ -454,26 +455,27 @@ GROUPINGS = ("current", "file", "none")
 DEFAULT_PARAMETERS = {"symmetric": ("mu", "tau_y", "k_h"), "paper": ("mu", "tau0")}
 
 
-@dataclass
-class GroupFit:
-    """One group's fit (one current, one file, or all): values, intervals, diagnostics (SI)."""
+@dataclass(frozen=True)
+class GroupFit(Result):
+    """One group's fit (one current, one file, or all): values, intervals, diagnostics (SI; a
+    parameter's unit is :data:`DAMPER_PARAMETERS`' or :data:`mrshock.identification.PARAMETERS`')."""
 
-    key: str
-    current: float
-    params: tuple
-    values: dict
-    initial: dict
-    stderr: dict
-    ci: dict
-    ci_bootstrap: dict
-    correlation: np.ndarray
-    on_bound: list
-    residual_test: dict
-    samples: int
-    rms_residual: float
-    files: list
-    success: bool
-    findings: list = field(default_factory=list)
+    key: str = quantity(None, "the group: a current, a file or all")
+    current: float = quantity("A", "the group's coil current I")
+    params: tuple = quantity(None, "fitted parameters, in order")
+    values: dict = quantity(None, "name -> fitted value (SI)")
+    initial: dict = quantity(None, "name -> starting value (SI)")
+    stderr: dict = quantity(None, "name -> standard error (SI)")
+    ci: dict = quantity(None, "name -> Jacobian confidence interval (SI)")
+    ci_bootstrap: dict = quantity(None, "name -> block-bootstrap interval (SI)")
+    correlation: np.ndarray = quantity("-", "parameter correlation matrix")
+    on_bound: list = quantity(None, "parameters at a bound of the fit")
+    residual_test: dict = quantity(None, "runs test of the residuals' signs")
+    samples: int = quantity("-", "samples fitted")
+    rms_residual: float = quantity("N", "RMS force residual")
+    files: list = quantity(None, "the group's test files")
+    success: bool = quantity(None, "scipy least_squares converged")
+    findings: list = quantity(None, "(severity, code, message) of the fit", default_factory=list)
 
     @property
     def ci_model(self) -> dict:
@@ -482,59 +484,67 @@ class GroupFit:
 
         return hull(self.ci, self.ci_bootstrap)
 
-
-@dataclass
-class DamperIdentification:
-    """Result of :func:`identify_damper`: one :class:`GroupFit` per group and one row per file
-    with the RMS force error of the fitted model and of the baselines on the same samples."""
-
-    valve: str
-    losses: str
-    grouping: str
-    groups: list
-    files: list
-    confidence: float
-    notes: list
-    design: object
-    curves: dict = field(default_factory=dict)
-    series: list = field(default_factory=list)
-
-    def summary(self) -> dict:
-        """JSON-friendly result, units in the keys."""
-        from ..identification import PARAMETERS
-
-        def unit(p):
-            return PARAMETERS[p][1] if p in PARAMETERS else DAMPER_PARAMETERS[p][0]
-
-        groups = []
-        for g in self.groups:
-            groups.append(
-                {
-                    "group": g.key,
-                    "current [A]": g.current,
-                    "files": g.files,
-                    "samples": g.samples,
-                    "rms_residual [N]": g.rms_residual,
-                    "success": g.success,
-                    "parameters": {
-                        f"{p} [{unit(p)}]": {
-                            "initial": g.initial[p],
-                            "value": g.values[p],
-                            "stderr": g.stderr[p],
-                            "ci_jacobian": list(g.ci[p]),
-                            "ci_bootstrap": list(g.ci_bootstrap[p])
-                            if p in g.ci_bootstrap
-                            else None,
-                            "ci_with_model_error": list(g.ci_model[p]),
-                            "on_bound": p in g.on_bound,
-                        }
-                        for p in g.params
-                    },
-                    "correlation": np.asarray(g.correlation).tolist(),
-                    "residual_test": g.residual_test,
-                    "findings": [list(f) for f in g.findings],
+    def to_record(self) -> dict:
+        """The group's JSON record: each parameter keyed with its unit (``"mu [Pa*s]"``), its
+        start, value, standard error and intervals."""
+        return {
+            "group": self.key,
+            "current [A]": self.current,
+            "files": self.files,
+            "samples": self.samples,
+            "rms_residual [N]": self.rms_residual,
+            "success": self.success,
+            "parameters": {
+                f"{p} [{parameter_unit(p)}]": {
+                    "initial": self.initial[p],
+                    "value": self.values[p],
+                    "stderr": self.stderr[p],
+                    "ci_jacobian": list(self.ci[p]),
+                    "ci_bootstrap": list(self.ci_bootstrap[p]) if p in self.ci_bootstrap else None,
+                    "ci_with_model_error": list(self.ci_model[p]),
+                    "on_bound": p in self.on_bound,
                 }
-            )
+                for p in self.params
+            },
+            "correlation [-]": np.asarray(self.correlation).tolist(),
+            "residual_test": self.residual_test,
+            "findings": [list(f) for f in self.findings],
+        }
+
+
+def parameter_unit(name: str) -> str:
+    """The unit of a fitted parameter: :data:`mrshock.identification.PARAMETERS`' (mu, tau0,
+    ...) or :data:`DAMPER_PARAMETERS`' (tau_y, k_h, n)."""
+    from ..identification import PARAMETERS
+
+    return PARAMETERS[name][1] if name in PARAMETERS else DAMPER_PARAMETERS[name][0]
+
+
+@dataclass(frozen=True)
+class DamperIdentification(Result):
+    """Result of :func:`identify_damper`: one :class:`GroupFit` per group and one row per file
+    with the RMS force error [% of peak force] of the fitted model and of the baselines on the
+    same samples. :meth:`to_record` is the fit's JSON summary (parameters keyed with their
+    units)."""
+
+    valve: str = quantity(None, '"paper" or "symmetric"')
+    losses: str = quantity(None, '"total" or "major"')
+    grouping: str = quantity(None, '"current", "file" or "all"')
+    groups: list = quantity(None, "one GroupFit per group")
+    files: list = quantity(None, "per file: samples, peak force [N], RMS errors [% of peak]")
+    confidence: float = quantity("-", "confidence of the intervals")
+    notes: list = quantity(None, "what reading the files changed")
+    design: object = quantity(None, "the design the fit started from", record=False)
+    curves: dict = quantity(
+        None, "by current: each parameter against the current", default_factory=dict
+    )
+    series: list = quantity(
+        None, "per test: trace, velocity, model force", default_factory=list, record=False
+    )
+
+    def to_record(self) -> dict:
+        """The JSON summary, units in the keys (each parameter with its own unit)."""
+        groups = [g.to_record() for g in self.groups]
         rows = [dict(r) for r in self.files]
         total = {
             k: float(np.sqrt(np.mean([r[k] ** 2 for r in rows])))
@@ -551,7 +561,7 @@ class DamperIdentification:
             "fitted": fitted,
             "losses": self.losses,
             "grouping": self.grouping,
-            "confidence": self.confidence,
+            "confidence [-]": self.confidence,
             "notes": self.notes,
             "groups": groups,
             "files": rows,

@@ -404,7 +404,9 @@ def fit(
                 bootstrap=bootstrap,
                 baselines=baselines,
             )
-        summary = result.summary()
+        from ..analysis.damper import parameter_unit
+
+        summary = result.to_record()
         if equivalent_gaps is not None:
             summary["equivalent_valve"] = _equivalent(d, result, equivalent_gaps)
         _write_summary(out.with_suffix(".json"), summary, provenance)
@@ -422,7 +424,7 @@ def fit(
                 ml, mh = g.ci_model[p]
                 bs += f"; with model error {ml:.5g} to {mh:.5g}" if boot else ""
                 typer.echo(
-                    f"{g.key}: {p} = {g.values[p]:.5g} {_unit(p)} (95 % CI {lo:.5g} to "
+                    f"{g.key}: {p} = {g.values[p]:.5g} {parameter_unit(p)} (95 % CI {lo:.5g} to "
                     f"{hi:.5g}{bs})"
                 )
             _echo_correlation(f"{g.key}: ", g.params, g.correlation)
@@ -617,10 +619,3 @@ def _echo_correlation(prefix: str, names, corr) -> None:
     ]
     if pairs:
         typer.echo(f"{prefix}correlation " + ", ".join(pairs))
-
-
-def _unit(p: str) -> str:
-    from ..analysis.damper import DAMPER_PARAMETERS
-    from ..identification import PARAMETERS
-
-    return PARAMETERS[p][1] if p in PARAMETERS else DAMPER_PARAMETERS[p][0]

@@ -81,6 +81,7 @@ import numpy as np
 
 from .._jit import jitable
 from ..errors import DesignError, InputError, SolverError
+from ..results import Result
 from .layout import MagneticsSettings, parse_settings, valve_layout
 from .materials import MAGNETIC_MATERIALS, MU0, BHCurve, mr_fluid
 
@@ -489,7 +490,7 @@ def _cholesky_solve(a, rhs, out):
 
 
 @dataclass(frozen=True)
-class CircuitResult:
+class CircuitResult(Result):
     """The magnetic circuit of a valve at a set of currents (SI; units in field metadata).
 
     ``pole_field`` and ``part_flux_density`` are indexed (current, pole) and (current, part);
@@ -527,13 +528,16 @@ class CircuitResult:
         return {p: i for p, i in zip(self.parts, self.saturation_current) if math.isfinite(i)}
 
     def to_record(self) -> dict:
-        """Plain columns with units in their names (one row per current)."""
+        """Plain columns with units in their names (one row per current; a column per pole and
+        per steel part, where :meth:`mrshock.results.Result.to_record` would give matrices)."""
         rec = {"current [A]": self.currents.tolist(), "mean H [A/m]": self.mean_field.tolist()}
         for j in range(self.pole_field.shape[1]):
             rec[f"H pole {j + 1} [A/m]"] = self.pole_field[:, j].tolist()
         for p, col in zip(self.parts, self.part_flux_density.T):
             rec[f"B {p} [T]"] = col.tolist()
-        rec["saturation current [A]"] = dict(zip(self.parts, self.saturation_current))
+        rec["saturation current [A]"] = {  # None: not above the knee up to max(currents)
+            p: i if math.isfinite(i) else None for p, i in zip(self.parts, self.saturation_current)
+        }
         return rec
 
 
