@@ -138,16 +138,21 @@ def results(kang, trace, identification):
     }
 
 
-def _damper_fit(design):
-    """A damper fit of a 1 Hz, 10 mm sine test whose force is a Bingham damper (not the valve)."""
-    from mrshock.analysis.damper import identify_damper
+def _sine_trace(t):
+    """A 1 Hz, 10 mm sine test at 0.5 A whose force is a Bingham damper (not the valve)."""
     from mrshock.trace import Trace
 
-    t = np.arange(0.0, 3.0, 2e-3)
     x = 0.01 * np.sin(2 * np.pi * t)
     v = 0.02 * np.pi * np.cos(2 * np.pi * t)
     force = 4e4 * v + 600.0 * np.tanh(v / 2e-3)
-    trace = Trace(time=t, stroke=x, force=force, current=np.full(t.size, 0.5), source="sine.csv")
+    return Trace(time=t, stroke=x, force=force, current=np.full(t.size, 0.5), source="sine.csv")
+
+
+def _damper_fit(design):
+    """A damper fit of a 1 Hz, 10 mm sine test whose force is a Bingham damper (not the valve)."""
+    from mrshock.analysis.damper import identify_damper
+
+    trace = _sine_trace(np.arange(0.0, 3.0, 2e-3))
     return identify_damper(
         design, [trace], ("mu", "tau_y"), valve="symmetric", bootstrap=0, baselines=("bingham",)
     )
@@ -327,3 +332,20 @@ def test_a_path_set_by_two_results_is_an_error_naming_it(kang, identification):
     with pytest.raises(InputError, match=r"fluid\.plastic_viscosity"):
         design_changes(identification, refit)
     assert design_changes() == {}
+
+
+def test_damper_fit_design_changes(kang, results):
+    """A damper fit of design parameters feeds them back (the design updated from it holds the
+    fitted mu); one with a damper-only parameter (tau_y) per current names why it cannot."""
+    from mrshock.analysis.damper import identify_damper
+
+    fit = results["DamperIdentification"]
+    with pytest.raises(InputError, match=r"^design_changes: "):
+        fit.design_changes()
+    t = np.arange(0.0, 3.0, 2e-3)
+    trace = dataclasses.replace(_sine_trace(t), current=np.zeros(t.size))
+    mu_fit = identify_damper(kang, [trace], ("mu",), valve="symmetric", bootstrap=0, baselines=())
+    d2 = kang.updated(mu_fit.design_changes())
+    assert (
+        d2.fluid.plastic_viscosity == mu_fit.groups[0].values["mu"] != kang.fluid.plastic_viscosity
+    )

@@ -568,6 +568,32 @@ class DamperIdentification(Result):
             "all_files_rms [% of peak]": total,
         }
 
+    def design_changes(self) -> dict:
+        """``{design path: SI value}`` the fit determines, for ``design.updated``: one group
+        fitting design parameters only (mu, tau0, the loss coefficients) gives them
+        (:func:`mrshock.identification.parameter_changes`); a fit of mu grouped by current gives
+        the plastic-viscosity curve and mu at 0 A (:func:`fitted_viscosity_design`).
+
+        Raises
+        ------
+        InputError
+            Parameters that differ per group and make no viscosity curve (which, and why).
+        """
+        from ..identification import PARAMETERS, parameter_changes
+
+        if len(self.groups) == 1 and all(p in PARAMETERS for p in self.groups[0].params):
+            return parameter_changes(self.design, self.groups[0].values)
+        fitted, why = fitted_viscosity_design(self)
+        if fitted is None:
+            params = list(self.groups[0].params) if self.groups else []
+            raise InputError(
+                "design_changes", f"a fit by {self.grouping} of {params}", f"{why} for a design"
+            )
+        return {
+            "fluid.plastic_viscosity": fitted.fluid.plastic_viscosity,
+            "fluid.viscosity_curve": fitted.fluid.viscosity_curve,
+        }
+
     def table(self):
         """pandas DataFrame: per file, the RMS force error [% of peak force] of the fitted model
         and of each baseline on the same samples."""

@@ -446,10 +446,9 @@ def fit(
         written = [out.with_suffix(".json"), out.with_suffix(".md"), out.with_suffix(".damper.png")]
         if len(result.groups) == 1 and all(p in PARAMETERS for p in result.groups[0].params):
             from ..design import save_design
-            from ..identification import apply_parameters
             from ..provenance import stamp_toml
 
-            fitted = save_design(apply_parameters(d, result.groups[0].values), out, based_on=design)
+            fitted = save_design(d.updated(result.design_changes()), out, based_on=design)
             written.insert(0, stamp_toml(fitted, provenance))
         else:
             from ..analysis.damper import fitted_viscosity_design
