@@ -158,7 +158,9 @@ class Design:
         (:meth:`MRFluid.viscosity`; the fluid's mu without a ``[fluid.plastic_viscosity_curve]``)."""
         if self.fluid.viscosity_curve is None:
             return self.fluid.plastic_viscosity
-        return self.fluid.viscosity(self.field_strength(current, field), "field at the poles")
+        return self.fluid.viscosity(
+            self.field_strength(current, field), "fluid.plastic_viscosity_curve: field at the poles"
+        )
 
     def updated(self, changes: Mapping[str, object] | None = None, /, **kw) -> Design:
         """A copy with dotted-path fields replaced, e.g. ``{"fluid.plastic_viscosity": 0.2882}``
