@@ -389,6 +389,22 @@ def test_rewrite_drops_a_note_whose_values_changed():
     assert kept == text
 
 
+def test_same_value_of_common_units_needs_no_pint():
+    """Rewriting a user's file compares its values without building pint's registry (0.8 s of
+    `fit`), for the common units; others still go through pint."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from mrshock import schema; "
+        "assert schema.same_value('0.290 Pa*s', '0.29 Pa*s'); "
+        "assert not schema.same_value('30 mm', '30 kg'); "
+        "assert 'pint' not in sys.modules, 'pint loaded'; "
+        "assert schema.same_value('1 inch', '25.4 mm'); assert 'pint' in sys.modules"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
 def test_same_value_reads_units():
     assert schema.same_value("0.290 Pa*s", "0.29 Pa*s")
     assert schema.same_value("30 mm", "0.03 m")

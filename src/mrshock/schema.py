@@ -585,8 +585,11 @@ def same_value(old, new) -> bool:
         return True
     if not isinstance(old, str):
         return False
-    from .units import registry
+    from .units import common_quantity, registry
 
+    a, b = common_quantity(old), common_quantity(new)
+    if a is not None and b is not None:  # common units: no pint (it costs 0.8 s to load)
+        return a[1] == b[1] and math.isclose(a[0], b[0], rel_tol=4e-16, abs_tol=0.0)
     ureg = registry()
     try:
         a, b = ureg.Quantity(old.strip()), ureg.Quantity(new.strip())

@@ -100,13 +100,16 @@ _PLAIN_QUANTITY = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s+
 
 def _common_quantity(text: str, si: str) -> float | None:
     """``text`` in SI if it is a plain number and a common unit of ``si``'s dimension, else None."""
+    got = common_quantity(text)
+    return got[0] if got is not None and got[1] == si else None
+
+
+def common_quantity(text: str) -> tuple[float, str] | None:
+    """(value in SI, SI unit) of ``text`` if it is a plain number and one of the
+    :data:`COMMON_UNITS` (``"30 mm"`` -> (0.03, "m")), else None (pint's business)."""
     match = _PLAIN_QUANTITY.fullmatch(text)
-    if match is None:
-        return None
-    unit = COMMON_UNITS.get(match[2])
-    if unit is None or unit[0] != si:
-        return None
-    return float(match[1]) * unit[1]
+    unit = None if match is None else COMMON_UNITS.get(match[2])
+    return None if unit is None else (float(match[1]) * unit[1], unit[0])
 
 
 @functools.lru_cache(maxsize=1)
