@@ -58,6 +58,8 @@ class PolynomialCurve:
         Units the coefficients are written in (e.g. ``"kA/m"``, ``"Pa"``).
     x_scale, y_scale : float
         SI value of one ``x_unit`` and one ``y_unit``.
+    source : str
+        Where the curve comes from, in the user's words (the file's ``source``; written back).
     """
 
     coefficients: tuple[float, ...]
@@ -66,6 +68,7 @@ class PolynomialCurve:
     y_unit: str
     x_scale: float
     y_scale: float
+    source: str = ""
 
     kind = "polynomial"
 
@@ -95,7 +98,10 @@ class PolynomialCurve:
 
 @dataclass(frozen=True)
 class TableCurve:
-    """y(x) by linear interpolation in a table (SI), valid from its first to its last x."""
+    """y(x) by linear interpolation in a table (SI), valid from its first to its last x.
+
+    ``x_unit``, ``y_unit``, ``x_scale``, ``y_scale`` and ``source`` as for
+    :class:`PolynomialCurve`."""
 
     x: tuple[float, ...]
     y: tuple[float, ...]
@@ -103,6 +109,7 @@ class TableCurve:
     y_unit: str
     x_scale: float
     y_scale: float
+    source: str = ""
 
     kind = "table"
 
@@ -219,10 +226,10 @@ def read_curve(
     "polynomial"`` (``coefficients`` in ascending powers of x in ``{x_name}_unit``, giving y in
     ``{y_name}_unit``, and ``{x_name}_range``) or ``"table"`` (lists ``x_name`` and ``y_name``).
     Checked against the hard bounds (:func:`mrshock.bounds.check_curve`) and for shape
-    (:func:`validate_curve`, ``zero_at_origin`` passed on). Raises DesignError naming
-    ``path.key``."""
+    (:func:`validate_curve`, ``zero_at_origin`` passed on); its ``source`` (text) is kept and
+    written back by :func:`write_curve`. Raises DesignError naming ``path.key``."""
     from .bounds import check_curve
-    from .schema import check_keys, require_table
+    from .schema import check_keys, note_text, require_table
     from .units import parse_quantity
 
     kind = require_table(table, path).get("kind")
@@ -248,6 +255,7 @@ def read_curve(
             y_unit,
             x_scale,
             y_scale,
+            note_text(table, path),
         )
     else:
         xs, ys = table.get(x_name), table.get(y_name)
@@ -261,6 +269,7 @@ def read_curve(
             y_unit,
             x_scale,
             y_scale,
+            note_text(table, path),
         )
     check_curve(curve, path, x_name, y_name)
     validate_curve(curve, path, zero_at_origin=zero_at_origin)
@@ -278,7 +287,7 @@ def write_curve(curve: Curve, x_name: str, x_dim: str, y_name: str) -> dict:
     else:
         d[x_name] = [_in_unit(x, curve.x_scale) for x in curve.x]
         d[y_name] = [_in_unit(y, curve.y_scale) for y in curve.y]
-    return d
+    return d | ({"source": curve.source} if curve.source else {})
 
 
 def _in_unit(value: float, scale: float) -> float:

@@ -247,7 +247,7 @@ def _read_field(table) -> Curve | GeometricField:
     kind = schema.require_table(table, "field").get("kind")
     if kind in GEOMETRIC_KINDS:
         schema.check_keys(table, "field", ["kind", "current_range"])
-        source = _text(table, "source", "")
+        source = schema.note_text(table, "field")
         return GeometricField(kind, read_range(table, "field", "current", "current"), source)
     if kind not in ("polynomial", "table"):
         raise DesignError("field.kind", kind, '"polynomial", "table", "circuit" or "fem"')
@@ -418,12 +418,10 @@ def save_design(design: Design, path: str | Path, based_on: str | Path | None = 
 
     ``based_on``: the design file (a path, or a built-in design's name) the design came from; its
     comments and layout are kept and only the values that changed are rewritten
-    (:func:`mrshock.schema.write_toml`)."""
-    if isinstance(based_on, str) and based_on in BUILTIN_DESIGNS:
-        based_on = _builtin_text(based_on)
-    elif based_on is not None:
-        based_on = Path(based_on).read_text(encoding="utf-8")
-    return schema.write_toml(design_to_dict(design), path, based_on)
+    (:func:`mrshock.schema.write_toml`). DesignError naming ``based_on`` if that file cannot be
+    read or is not TOML; ``path`` is then left as it was."""
+    text, origin = schema.based_on_text(based_on, BUILTIN_DESIGNS, _builtin_text)
+    return schema.write_toml(design_to_dict(design), path, text, origin)
 
 
 def _builtin_text(name: str) -> str:

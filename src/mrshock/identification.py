@@ -72,7 +72,8 @@ def parameter_name(name: str) -> str:
 
 def scale_field_curve(curve, factor: float):
     """The field curve H(I) multiplied by ``factor`` (coefficients or table values scaled, so the
-    design file writes it back in its own units).
+    design file writes it back in its own units); its ``source`` says so (the input curve's
+    source no longer describes these values).
 
     Raises
     ------
@@ -92,11 +93,13 @@ def scale_field_curve(curve, factor: float):
             "fit the design written by `mrshock field DESIGN --write-design FILE` (its H(I) "
             "fitted as a polynomial) instead",
         )
+    scaled = f"times {factor:.6g} (fitted field_scale)"
+    source = f"{curve.source}, {scaled}" if curve.source else f"the input design's [field] {scaled}"
     if isinstance(curve, PolynomialCurve):
         return dataclasses.replace(
-            curve, coefficients=tuple(c * factor for c in curve.coefficients)
+            curve, coefficients=tuple(c * factor for c in curve.coefficients), source=source
         )
-    return dataclasses.replace(curve, y=tuple(y * factor for y in curve.y))
+    return dataclasses.replace(curve, y=tuple(y * factor for y in curve.y), source=source)
 
 
 def parameter_changes(design, values: dict) -> dict:

@@ -260,6 +260,15 @@ def check_keys(table, section: str, known, notes=NOTE_KEYS) -> None:
             check_keys(value, _join(section, key), levels[key], notes)
 
 
+def note_text(table: Mapping, section: str, key: str = "source") -> str:
+    """The note ``key`` (:data:`NOTE_KEYS`) of a table a record keeps (a curve's ``source``), ""
+    if absent; DesignError naming ``section.key`` if it is not text."""
+    value = table.get(key, "")
+    if not isinstance(value, str):
+        raise DesignError(_join(section, key), value, "a text string")
+    return value
+
+
 def read(cls, table, section: str | None = None, *, values: Mapping | None = None, notes=NOTE_KEYS):
     """A record of class ``cls`` from a parsed TOML table (units as text).
 
@@ -619,27 +628,57 @@ def _merge_into(doc, data: Mapping) -> None:
             del doc[key]
 
 
-def rewrite_toml(data: Mapping, based_on: str) -> str:
+def rewrite_toml(data: Mapping, based_on: str, origin: str = "the user's file") -> str:
     """TOML text of ``data`` written over the user's file text ``based_on``: its comments, order
     and layout kept, each value that means the same kept as written, only the changed values
-    changed (keys ``data`` lacks are removed, new keys added at the end of their table)."""
-    import tomlkit
+    changed (keys ``data`` lacks are removed, new keys added at the end of their table).
 
-    doc = tomlkit.parse(based_on)
+    Raises
+    ------
+    DesignError
+        ``based_on`` is not TOML (naming ``origin``, the file it was read from)."""
+    import tomlkit
+    from tomlkit.exceptions import ParseError
+
+    try:
+        doc = tomlkit.parse(based_on)
+    except ParseError as exc:
+        raise DesignError("based_on", origin, f"a TOML file to write over ({exc})") from None
     _merge_into(doc, data)
     return tomlkit.dumps(doc)
 
 
-def write_toml(data: Mapping, path: str | Path, based_on: str | None = None) -> Path:
+def based_on_text(based_on: str | Path | None, builtins, builtin_text: Callable[[str], str]):
+    """(text, name) of the file a record came from, for :func:`write_toml`: (None, None) for
+    ``None``; for a built-in's name (one of ``builtins``) ``builtin_text(name)``; else the file
+    at that path, read now (DesignError naming ``based_on`` if it cannot be)."""
+    if based_on is None:
+        return None, None
+    if isinstance(based_on, str) and based_on in builtins:
+        return builtin_text(based_on), f"built-in {based_on}"
+    try:
+        return Path(based_on).read_text(encoding="utf-8"), str(based_on)
+    except (OSError, UnicodeDecodeError) as exc:
+        why = getattr(exc, "strerror", None) or str(exc)
+        raise DesignError(
+            "based_on", str(based_on), f"a readable file the record came from ({why})"
+        ) from None
+
+
+def write_toml(
+    data: Mapping, path: str | Path, based_on: str | None = None, origin: str = "the user's file"
+) -> Path:
     """Write a TOML table to ``path``; with ``based_on`` (the text of the user's file the data
-    came from) through :func:`rewrite_toml`, so the user's comments survive."""
+    came from, read from ``origin``) through :func:`rewrite_toml`, so the user's comments
+    survive. The whole text is made before the file is opened: a refused ``based_on`` leaves
+    ``path`` as it was."""
     path = Path(path)
     if based_on is None:
         import tomli_w
 
         text = tomli_w.dumps(dict(data))
     else:
-        text = rewrite_toml(data, based_on)
+        text = rewrite_toml(data, based_on, origin)
     path.write_text(text, encoding="utf-8")
     return path
 
@@ -647,9 +686,11 @@ def write_toml(data: Mapping, path: str | Path, based_on: str | None = None) -> 
 __all__ = [
     "NOTE_KEYS",
     "Spec",
+    "based_on_text",
     "check_keys",
     "field_named",
     "fields_of",
+    "note_text",
     "read",
     "require_table",
     "rewrite_toml",

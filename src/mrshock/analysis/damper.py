@@ -932,7 +932,8 @@ def fitted_viscosity_design(result: DamperIdentification):
     d = result.design
     fields = [float(d.field_strength(g.current)) for g in fits]
     mus = [float(g.values["mu"]) for g in fits]
-    curve = TableCurve(tuple(fields), tuple(mus), "kA/m", "Pa*s", 1e3, 1.0)
+    source = "mrshock fit --group current: mu of each current's group against H(I)"
+    curve = TableCurve(tuple(fields), tuple(mus), "kA/m", "Pa*s", 1e3, 1.0, source)
     try:
         fluid = dataclasses.replace(d.fluid, plastic_viscosity=mus[0], viscosity_curve=curve)
     except DesignError as err:

@@ -458,7 +458,8 @@ def fit(
                 from ..design import save_design
                 from ..provenance import stamp_toml
 
-                written.insert(0, stamp_toml(save_design(fitted, out), provenance))
+                saved = save_design(fitted, out, based_on=design)
+                written.insert(0, stamp_toml(saved, provenance))
                 summary["plastic_viscosity_curve"] = why
                 _write_summary(out.with_suffix(".json"), summary, provenance)
                 typer.echo(

@@ -519,11 +519,8 @@ def save_rig(rig, path, based_on=None):
     :func:`mrshock.droptest.load_rig` reads back. ``based_on``: the rig file this rig came from
     (a path or a built-in rig's name), whose comments and layout the file keeps and whose
     unchanged values stay as written (:func:`mrshock.schema.write_toml`)."""
-    if isinstance(based_on, str) and based_on in BUILTIN_RIGS:
-        based_on = _builtin_rig_text(based_on)
-    elif based_on is not None:
-        based_on = Path(based_on).read_text(encoding="utf-8")
-    return schema.write_toml(rig_to_dict(rig), path, based_on)
+    text, origin = schema.based_on_text(based_on, BUILTIN_RIGS, _builtin_rig_text)
+    return schema.write_toml(rig_to_dict(rig), path, text, origin)
 
 
 def load_rig(spec: str | Path = "kang2021") -> Rig:

@@ -1,0 +1,180 @@
+"""Saving keeps the user's words: a curve's ``source`` through read -> save -> read, the user's
+comments through `fit --group current` and the browser explorer's save, and a save that cannot
+be made leaves the files as they were."""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import mrshock
+from mrshock.design import design_from_dict, design_to_dict, load_design, save_design, template
+from mrshock.errors import DesignError
+
+YIELD_TABLE = {
+    "kind": "table",
+    "field_unit": "kA/m",
+    "stress_unit": "kPa",
+    "field": [0.0, 50.0, 150.0],
+    "stress": [0.1663, 17.0, 40.0],
+    "source": "LORD MRF-140CG data sheet, read off its figure by hand",
+}
+VISCOSITY_TABLE = {
+    "kind": "table",
+    "field_unit": "kA/m",
+    "viscosity_unit": "Pa*s",
+    "field": [0.0, 30.0, 70.0],
+    "viscosity": [0.29, 0.9, 2.0],
+    "source": "our rig, 2026-11-03, per current",
+}
+
+
+def _sources(design) -> dict:
+    return {
+        "fluid.yield_stress": design.fluid.yield_stress_curve.source,
+        "fluid.plastic_viscosity_curve": design.fluid.viscosity_curve.source,
+        "field": design.field.source,
+    }
+
+
+@pytest.mark.parametrize("yield_table", [False, True], ids=["polynomial", "table"])
+def test_curve_sources_survive_read_save_read(kang, tmp_path, yield_table):
+    """The yield-stress curve's, the viscosity curve's and the field curve's ``source``, as the
+    user wrote them, are in the saved file and read back (a polynomial and a table)."""
+    data = design_to_dict(kang)
+    data["fluid"]["plastic_viscosity_curve"] = dict(VISCOSITY_TABLE)
+    data["field"]["source"] = "our FEM run 12, mean pole field"
+    if yield_table:
+        data["fluid"]["yield_stress"] = dict(YIELD_TABLE)
+    want = {
+        "fluid.yield_stress": data["fluid"]["yield_stress"]["source"],
+        "fluid.plastic_viscosity_curve": VISCOSITY_TABLE["source"],
+        "field": "our FEM run 12, mean pole field",
+    }
+    d = design_from_dict(data)
+    assert _sources(d) == want
+    back = load_design(save_design(d, tmp_path / "saved.toml"))
+    assert _sources(back) == want
+    assert back == d
+    text = (tmp_path / "saved.toml").read_text(encoding="utf-8")
+    for source in want.values():
+        assert f'source = "{source}"' in text
+
+
+def test_a_curve_source_must_be_text(kang):
+    data = design_to_dict(kang)
+    data["fluid"]["yield_stress"]["source"] = 35
+    with pytest.raises(DesignError, match=r"^fluid\.yield_stress\.source: got 35, expected a text"):
+        design_from_dict(data)
+
+
+def test_a_curve_without_source_writes_none(kang):
+    d = kang.updated(field=dataclasses.replace(kang.field, source=""))
+    assert "source" not in design_to_dict(d)["field"]
+    assert design_from_dict(design_to_dict(d)).field.source == ""
+
+
+def test_a_scaled_field_curve_says_so_in_its_source(kang, tmp_path):
+    """A fitted field_scale changes the curve's values: its source names the factor, so the
+    paper's source is not left on values the paper did not give (a rewrite of the built-in
+    design changes that line, where before it kept or dropped it)."""
+    from mrshock.identification import scale_field_curve
+
+    scaled = scale_field_curve(kang.field, 1.1)
+    want = "Kang et al. 2021, Eq 36 (ANSYS Maxwell), times 1.1 (fitted field_scale)"
+    assert scaled.source == want
+    np.testing.assert_allclose(scaled.coefficients, np.multiply(kang.field.coefficients, 1.1))
+    out = save_design(kang.updated(field=scaled), tmp_path / "scaled.toml", based_on="kang2021")
+    assert load_design(out).field.source == scaled.source
+    bare = dataclasses.replace(kang.field, source="")
+    want = "the input design's [field] times 2 (fitted field_scale)"
+    assert scale_field_curve(bare, 2.0).source == want
+
+
+# --------------------------------------------------------------------------------------------------
+# The user's file the save writes over
+# --------------------------------------------------------------------------------------------------
+
+
+def _changed_lines(old: str, new: str) -> list[str]:
+    return [
+        line
+        for line in difflib.ndiff(old.splitlines(), new.splitlines())
+        if line.startswith(("- ", "+ "))
+    ]
+
+
+def test_an_unreadable_based_on_is_named_and_nothing_is_written(kang, tmp_path):
+    """A based_on file that has gone, or is no longer TOML, is a DesignError naming it; the
+    output file is left as it was (the text is made before the file is opened)."""
+    out = tmp_path / "out.toml"
+    out.write_text("# mine\n", encoding="utf-8")
+    gone = tmp_path / "gone.toml"
+    with pytest.raises(DesignError, match=r"^based_on: got '.*gone\.toml', expected a readable"):
+        save_design(kang, out, based_on=gone)
+    broken = tmp_path / "broken.toml"
+    broken.write_text("[geometry\norifice_gap = 1\n", encoding="utf-8")
+    with pytest.raises(DesignError, match=r"^based_on: got '.*broken\.toml', expected a TOML"):
+        save_design(kang, out, based_on=broken)
+    assert out.read_text(encoding="utf-8") == "# mine\n"
+
+
+def _user_design(folder):
+    user = "# my damper, build 7\n" + template().replace(
+        'plastic_viscosity = "0.290 Pa*s"   # mu',
+        'plastic_viscosity = "0.290 Pa*s"   # mu (my note: lot 42)',
+    )
+    path = folder / "mine.toml"
+    path.write_text(user, encoding="utf-8")
+    return path, user
+
+
+def _dyno_file(folder, design, current, mu):
+    """A sine damper test at ``current`` whose force is the paper valve's at viscosity ``mu``
+    (the fit's quality is not what is tested here: the written file is)."""
+    t = np.arange(0.0, 2.0, 1 / 200.0)
+    v = 0.02 * np.pi * np.cos(2 * np.pi * t)
+    force = mrshock.damping_force(design.updated({"fluid.plastic_viscosity": mu}), v, current)
+    path = folder / f"dyno_{current:g}A.csv"
+    pd.DataFrame(
+        {
+            "time [s]": t,
+            "displacement [mm]": 10.0 * np.sin(2 * np.pi * t),
+            "force [N]": force,
+            "current [A]": current,
+        }
+    ).to_csv(path, index=False)
+    return path
+
+
+def test_fit_by_current_writes_over_the_users_comments(kang, tmp_path, capsys):
+    """`fit --group current` writes the viscosity curve into the user's own file: every comment
+    and every value it does not fit stay as written; mu and the new table are what change."""
+    from mrshock.cli import main
+
+    design, user = _user_design(tmp_path)
+    files = [_dyno_file(tmp_path, kang, i, mu) for i, mu in ((0.0, 0.3), (1.0, 0.6))]
+    out = tmp_path / "fitted.toml"
+    args = ["fit", *map(str, files), "--design", str(design), "--out", str(out)]
+    args += ["--bootstrap", "0", "--no-baselines", "--force-offset", "none"]
+    assert main(args) in (0, 1)  # findings may flag structured residuals (warnings only)
+    assert "fitted design written with its plastic viscosity curve" in capsys.readouterr().out
+    new = out.read_text(encoding="utf-8")
+    body = new.partition("\n\n")[2]  # after the provenance record stamped on top
+    changed = _changed_lines(user, body)
+    removed = [line for line in changed if line.startswith("- ")]
+    assert len(removed) == 1 and removed[0].startswith('- plastic_viscosity = "0.290 Pa*s"')
+    assert any(
+        line.startswith("+ plastic_viscosity = ") and line.endswith("# mu (my note: lot 42)")
+        for line in changed
+    )
+    assert "+ [fluid.plastic_viscosity_curve]" in changed
+    assert "# my damper, build 7" in new and "# t_o" in new
+    fitted = load_design(out)
+    assert fitted.fluid.viscosity_curve is not None
+    assert "mrshock fit --group current" in fitted.fluid.viscosity_curve.source
+    assert fitted.fluid.plastic_viscosity == pytest.approx(fitted.fluid.viscosity_curve.y[0])
