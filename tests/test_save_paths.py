@@ -178,3 +178,96 @@ def test_fit_by_current_writes_over_the_users_comments(kang, tmp_path, capsys):
     assert fitted.fluid.viscosity_curve is not None
     assert "mrshock fit --group current" in fitted.fluid.viscosity_curve.source
     assert fitted.fluid.plastic_viscosity == pytest.approx(fitted.fluid.viscosity_curve.y[0])
+
+
+# --------------------------------------------------------------------------------------------------
+# The browser explorer's save, at the Python level (the browser test drives the same method)
+# --------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def explorer_of_users_file(tmp_path):
+    pytest.importorskip("panel", reason="panel not installed (extra 'app')")
+    from mrshock.app import Explorer
+
+    path, user = _user_design(tmp_path)
+    return Explorer(load_design(path), "kang2021", based_on=path), path, user
+
+
+def _save(explorer, path, overwrite=False):
+    explorer.save_path.value = str(path)
+    explorer.overwrite.value = overwrite
+    explorer._save()
+    return explorer.status.object
+
+
+def test_explorer_save_keeps_the_users_comments(explorer_of_users_file, tmp_path):
+    """Started from a design file, the explorer writes over that file's text: the one slider
+    moved is the one line changed, with its comment; the values not moved stay as written (not
+    rounded to a slider's step)."""
+    explorer, _, user = explorer_of_users_file
+    explorer.fields["geometry.orifice_gap"].value = 2.6
+    out = tmp_path / "edited.toml"
+    assert "mr-saved" in _save(explorer, out)
+    new = out.read_text(encoding="utf-8")
+    assert _changed_lines(user, new) == [
+        '- orifice_gap = "2.45 mm"            # t_o',
+        '+ orifice_gap = "2.6 mm"            # t_o',
+    ]
+    assert load_design(out) == load_design(tmp_path / "mine.toml").updated(
+        {"geometry.orifice_gap": "2.6 mm"}
+    )
+
+
+def test_explorer_save_never_overwrites_unasked(explorer_of_users_file, tmp_path):
+    explorer, mine, user = explorer_of_users_file
+    explorer.fields["fluid.density"].value = 3600.0
+    status = _save(explorer, mine)
+    assert "mr-save-error" in status and "exists (tick overwrite" in status
+    assert mine.read_text(encoding="utf-8") == user
+    assert "mr-saved" in _save(explorer, mine, overwrite=True)
+    assert load_design(mine).fluid.density == 3600.0
+    assert "# my damper, build 7" in mine.read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize(
+    ("name", "expected"),
+    [
+        ("edited.txt", "expected a file name ending in .toml"),
+        ("folder.toml", "expected a file name (it is a folder)"),
+    ],
+)
+def test_explorer_save_refuses_a_bad_path(explorer_of_users_file, tmp_path, name, expected):
+    """The path is checked as the CLI's --out is (mrshock._files.output_file), the message
+    naming the path and what was expected."""
+    import html
+
+    explorer, _, _ = explorer_of_users_file
+    (tmp_path / "folder.toml").mkdir()
+    status = html.unescape(_save(explorer, tmp_path / name))
+    assert "mr-save-error" in status
+    assert f"save path: got '{tmp_path / name}', {expected}" in status
+    assert not (tmp_path / "edited.txt").exists()
+
+
+def test_explorer_save_after_its_file_went(explorer_of_users_file, tmp_path):
+    """The design file deleted while the explorer runs: the save is refused naming based_on, and
+    nothing is written (no traceback in the server)."""
+    explorer, mine, _ = explorer_of_users_file
+    mine.unlink()
+    out = tmp_path / "edited.toml"
+    status = _save(explorer, out)
+    assert "mr-save-error" in status and "based_on: got" in status
+    assert not out.exists()
+
+
+def test_explorer_without_a_file_saves_the_design(kang, tmp_path):
+    pytest.importorskip("panel", reason="panel not installed (extra 'app')")
+    from mrshock.app import Explorer
+
+    explorer = Explorer(kang)
+    assert explorer.edited_design() is kang  # nothing moved: the very design
+    explorer.fields["geometry.valve_length"].value = 140.0
+    out = tmp_path / "plain.toml"
+    assert "mr-saved" in _save(explorer, out)
+    assert load_design(out) == kang.updated({"geometry.valve_length": "140 mm"})

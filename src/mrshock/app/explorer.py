@@ -32,7 +32,10 @@ def _value(design, path):
 class Explorer:
     """One browser session's explorer around a starting design (``panel`` imported here)."""
 
-    def __init__(self, design, rig="kang2021"):
+    def __init__(self, design, rig="kang2021", based_on=None):
+        """``based_on``: the design file (a path, or a built-in design's name) ``design`` was
+        read from; a save then writes over its text (:func:`mrshock.save_design`), so its
+        comments and every value the sliders did not move stay as written."""
         import panel as pn
         from bokeh.models import ColumnDataSource
         from bokeh.plotting import figure
@@ -41,6 +44,7 @@ class Explorer:
 
         self.base = design
         self.design = design
+        self.based_on = based_on
         self.rig = load_rig(rig)
         lo, hi = design.current_range
         self.current = pn.widgets.FloatSlider(
@@ -65,6 +69,7 @@ class Explorer:
                 step=step,
                 value=round(_value(design, path) / scale, 6),
             )
+        self._start = {path: w.value for path, w in self.fields.items()}
         self.sink_speed = pn.widgets.FloatSlider(
             label="drop: sink speed [m/s]", start=0.5, end=4.0, step=0.1, value=2.5
         )
@@ -157,8 +162,16 @@ class Explorer:
         self._changed()
 
     def edited_design(self):
-        """The starting design with the slider values (SI), validated (DesignError if not)."""
-        changes = {path: self.fields[path].value * FIELDS[path][2] for path in FIELDS}
+        """The starting design with the values of the sliders moved (SI), validated
+        (DesignError if not); a slider not moved leaves its value exactly as it was (not
+        rounded to the slider's step). A moved value is taken to the 6 decimals the sliders
+        start with and scaled as a file's text is read ("2.6 mm" is 2.6 * 1e-3 m), so a saved
+        file writes it as shown."""
+        changes = {
+            path: round(float(w.value), 6) * FIELDS[path][2]
+            for path, w in self.fields.items()
+            if w.value != self._start[path]
+        }
         return self.base.updated(changes)
 
     def _changed(self, *_):
@@ -247,32 +260,37 @@ class Explorer:
         )
 
     def _save(self, *_):
+        """Save the edited design to the path typed: never over an existing file unless
+        overwrite is ticked, the path checked as the CLI checks ``--out``
+        (:func:`mrshock._files.output_file`), written over ``based_on`` when there is one."""
         from .. import save_design
+        from .._files import output_file
         from ..errors import MrshockError
 
         path = Path(self.save_path.value.strip()).expanduser()
-        refusal = None
-        if not path.name.endswith(".toml"):
-            refusal = f"{path} is not a .toml path"
-        elif path.exists() and not self.overwrite.value:
-            refusal = f"{path} exists (tick overwrite to replace it)"
-        elif not path.parent.is_dir():
-            refusal = f"no folder {path.parent}"
-        if refusal:
-            self.status.object = f'<p class="mr-save-error">refused: {html.escape(refusal)}</p>'
-            return
         try:
-            save_design(self.edited_design(), path)
+            if path.exists() and not path.is_dir() and not self.overwrite.value:
+                self._refuse(f"{path} exists (tick overwrite to replace it)")
+                return
+            path = output_file(path, "save path", force=True, suffixes=(".toml",))
+            save_design(self.edited_design(), path, based_on=self.based_on)
         except MrshockError as exc:
-            self.status.object = f'<p class="mr-save-error">{html.escape(str(exc))}</p>'
+            self._refuse(str(exc))
+            return
+        except OSError as exc:
+            self._refuse(f"{path}: {exc.strerror or exc}")
             return
         self.status.object = f'<p class="mr-saved">saved: {html.escape(str(path))}</p>'
 
+    def _refuse(self, why: str) -> None:
+        self.status.object = f'<p class="mr-save-error">refused: {html.escape(why)}</p>'
 
-def serve(design, rig="kang2021", port: int = 5006, show: bool = False):
+
+def serve(design, rig="kang2021", port: int = 5006, show: bool = False, based_on=None):
     """Serve the explorer of ``design`` at http://127.0.0.1:PORT/ until interrupted (blocks).
 
-    Prints the URL first (one line on stdout).
+    Prints the URL first (one line on stdout). ``based_on``: the design file ``design`` was read
+    from (:class:`Explorer`), which a save writes over, keeping its comments.
     """
     import panel as pn
 
@@ -281,7 +299,7 @@ def serve(design, rig="kang2021", port: int = 5006, show: bool = False):
     rig = load_rig(rig)
 
     def session():
-        return Explorer(design, rig).layout
+        return Explorer(design, rig, based_on).layout
 
     origins = [f"127.0.0.1:{port}", f"localhost:{port}"]
     server = pn.serve(

@@ -22,7 +22,8 @@ def serve(
 ):
     """Start the design explorer at http://127.0.0.1:PORT/ (printed): sliders for current,
     velocity range, geometry and fluid; live pressure drop [MPa], force [kN] and flow split [L/s];
-    design checks; controllable force and dynamic range; a drop test; save the design as TOML."""
+    design checks; controllable force and dynamic range; a drop test; save the design as TOML
+    (written over DESIGN's text: its comments and the values not moved stay as written)."""
     from ..designs import resolve
     from ..droptest import load_rig
     from ..errors import InputError
@@ -33,4 +34,4 @@ def serve(
     require_extra("panel", "app")
     from ..app import serve as run
 
-    run(resolve(design), load_rig(rig), port=port, show=show)
+    run(resolve(design), load_rig(rig), port=port, show=show, based_on=design)
