@@ -271,3 +271,51 @@ def test_explorer_without_a_file_saves_the_design(kang, tmp_path):
     out = tmp_path / "plain.toml"
     assert "mr-saved" in _save(explorer, out)
     assert load_design(out) == kang.updated({"geometry.valve_length": "140 mm"})
+
+
+# --------------------------------------------------------------------------------------------------
+# `fit` checks its outputs against its inputs before the work
+# --------------------------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def drop_trace(kang, tmp_path):
+    from mrshock.analysis import write_trace
+    from mrshock.analysis.synthetic import StrokeHistory, synthetic_trace
+
+    trace = synthetic_trace(kang, StrokeHistory(1.4), current=0.0, duration=0.3)
+    meta = {"sprung_mass": 230.0, "unsprung_mass": 15.0, "sink_speed": 3.0}
+    return write_trace(trace, tmp_path / "drop.csv", meta)
+
+
+def test_fit_never_writes_over_a_traces_sidecar(drop_trace, capsys):
+    """`fit drop.csv --out drop.toml --force` would replace the trace's sidecar (its masses)
+    with a design: refused, --force or not, before any fitting; the sidecar is kept."""
+    from mrshock.cli import main
+
+    sidecar = drop_trace.with_suffix(".toml")
+    before = sidecar.read_text(encoding="utf-8")
+    for force in ([], ["--force"]):
+        args = ["fit", str(drop_trace), "--params", "mu", "--out", str(sidecar), *force]
+        assert main(args) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1
+        assert err.startswith("error: --out: got ") and "measured data's" in err
+        assert sidecar.read_text(encoding="utf-8") == before
+    rig = ["--params", "rig.friction", "--rig-out", str(sidecar), "--force"]
+    assert main(["fit", str(drop_trace), *rig]) == 2
+    assert "error: --rig-out: " in capsys.readouterr().err
+    assert sidecar.read_text(encoding="utf-8") == before
+
+
+def test_fit_refuses_one_file_for_the_design_and_the_rig(drop_trace, tmp_path, capsys):
+    """Fitting design and rig fields with --out and --rig-out the same file would write the rig
+    over the fitted design: refused before the work, nothing written."""
+    from mrshock.cli import main
+
+    same = tmp_path / "both.toml"
+    args = ["fit", str(drop_trace), "--params", "mu,rig.friction"]
+    assert main([*args, "--out", str(same), "--rig-out", str(same)]) == 2
+    err = capsys.readouterr().err
+    assert "error: --rig-out: " in err and "a file other than --out" in err
+    assert not same.exists()

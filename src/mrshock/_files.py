@@ -57,6 +57,7 @@ def output_file(
     suffixes: Iterable[str] | None = None,
     create_parent: bool = True,
     inputs: Iterable[str | Path] = (),
+    keep: Iterable[str | Path] = (),
 ) -> Path:
     """Check a file the caller is about to write; create its folder; return it as a Path.
 
@@ -74,6 +75,8 @@ def output_file(
         Create the parent folders (as ``drop`` and ``analyze`` create their output folder).
     inputs : iterable of str or Path
         The command's input files: writing over one of them is named as such in the message.
+    keep : iterable of str or Path
+        Files never written over, ``force`` or not: measured data and their sidecars.
 
     Raises
     ------
@@ -89,6 +92,13 @@ def output_file(
     if p.is_dir():
         raise InputError(option, str(p), "a file name (it is a folder)")
     _writable_folder(p.parent, option, p)
+    kept = [str(k) for k in keep if p.exists() and Path(k).exists() and Path(k).samefile(p)]
+    if kept:
+        raise InputError(
+            option,
+            str(p),
+            f"a file other than the measured data's {kept[0]} (never written over, --force or not)",
+        )
     if p.exists() and not force:
         same = [str(i) for i in inputs if Path(i).exists() and Path(i).resolve() == p.resolve()]
         what = f"it is the input file {same[0]}" if same else "--force overwrites it"

@@ -137,13 +137,20 @@ def _write_summary(path: Path, summary: dict, provenance: dict) -> Path:
     return path
 
 
-def _fit_outputs(out: Path, force: bool, inputs, beside) -> Path:
+def _sidecars(traces) -> list[Path]:
+    """The sidecars read with the trace files (``trace.csv`` -> ``trace.toml``, measured data's
+    masses and units): never written over, --force or not."""
+    return [p for t in traces if (p := Path(t).with_suffix(".toml")).exists()]
+
+
+def _fit_outputs(out: Path, force: bool, inputs, beside, keep=()) -> Path:
     """Check ``fit``'s outputs before the work: the design file ``out`` and the files written
-    beside it (``beside``: suffixes replacing ``.toml``); none may exist without --force."""
+    beside it (``beside``: suffixes replacing ``.toml``); none may exist without --force, and
+    ``out`` may not be one of ``keep`` (:func:`_sidecars`) even with it."""
     from .._files import output_file
     from ..errors import InputError
 
-    out = output_file(out, "--out", force, suffixes=(".toml",), inputs=inputs)
+    out = output_file(out, "--out", force, suffixes=(".toml",), inputs=inputs, keep=keep)
     for suffix in beside:
         other = out.with_suffix(suffix)
         if other.exists() and not force:
@@ -381,13 +388,14 @@ def fit(
         raise InputError("--params", params, "at least one parameter, e.g. mu,tau0")
     vel_opts = _velocity_options(savgol_window, savgol_order, velocity)
     trs = _read(traces, columns, units, fill_gaps, sample_rate, force_offset)
+    sidecars = _sidecars(traces)
     if _kind(trs) == "damper":
         from ..analysis.compare import markdown_table
         from ..analysis.damper import identify_damper, plot_damper
 
         if loss != "linear":
             raise InputError("--loss", loss, "linear for damper tests (robust losses: drop tests)")
-        out = _fit_outputs(out, force, inputs, (".json", ".md", ".damper.png"))
+        out = _fit_outputs(out, force, inputs, (".json", ".md", ".damper.png"), sidecars)
         with _progress() as bar:
             bar.add_task("fitting damper tests and baselines")
             result = identify_damper(
@@ -482,11 +490,17 @@ def fit(
     rig_names = [p for p in names if p.startswith("rig.")]
     design_names = [p for p in names if not p.startswith("rig.")]
     if design_names:  # the fitted design and, beside it, its residual plot and summary
-        out = _fit_outputs(out, force, inputs, (".residuals.png", ".json"))
+        out = _fit_outputs(out, force, inputs, (".residuals.png", ".json"), sidecars)
     if rig_names:
         from .._files import output_file
 
-        rig_out = output_file(rig_out, "--rig-out", force, suffixes=(".toml",), inputs=inputs)
+        rig_out = output_file(
+            rig_out, "--rig-out", force, suffixes=(".toml",), inputs=inputs, keep=sidecars
+        )
+        if design_names and rig_out.resolve() == out.resolve():
+            raise InputError(
+                "--rig-out", str(rig_out), "a file other than --out (the fitted design goes there)"
+            )
     with _progress() as bar:
         task = bar.add_task("fitting")
 
