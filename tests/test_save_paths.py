@@ -319,3 +319,22 @@ def test_fit_refuses_one_file_for_the_design_and_the_rig(drop_trace, tmp_path, c
     err = capsys.readouterr().err
     assert "error: --rig-out: " in err and "a file other than --out" in err
     assert not same.exists()
+
+
+def test_analyze_never_replaces_the_measured_data(kang, tmp_path, capsys):
+    """`analyze folder/damper.csv --out folder --force`: the results' damper.csv would replace
+    the damper test itself. Refused naming --out and the file; the trace and the folder are as
+    they were (nothing of the results moved in)."""
+    from mrshock.cli import main
+
+    trace = _dyno_file(tmp_path, kang, 0.0, 0.3).rename(tmp_path / "damper.csv")
+    before = trace.read_bytes()
+    assert main(["analyze", str(trace), "--out", str(tmp_path), "--force"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"error: --out: got '{tmp_path}', expected a folder where the results")
+    assert f"measured data {trace}" in err
+    assert trace.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["damper.csv"]
+    out = tmp_path / "results"
+    assert main(["analyze", str(trace), "--out", str(out)]) == 0
+    assert (out / "damper.csv").exists() and trace.read_bytes() == before

@@ -146,12 +146,15 @@ def output_folder(
 
 
 @contextmanager
-def staged_folder(path: str | Path) -> Iterator[Path]:
+def staged_folder(
+    path: str | Path, keep: Iterable[str | Path] = (), option: str = "--out"
+) -> Iterator[Path]:
     """Write a folder of results atomically: yields a temporary sibling to write into.
 
     On success its entries move into ``path`` (created if needed; same-named files replaced,
     other files left alone); on any error the temporary folder is removed and ``path`` is as it
-    was, so a half-written result never looks done.
+    was, so a half-written result never looks done. A result that would replace one of ``keep``
+    (measured data read by the command) is an InputError naming ``option``, with nothing moved.
     """
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -167,6 +170,16 @@ def staged_folder(path: str | Path) -> Iterator[Path]:
     tmp.chmod(0o777 & ~umask)  # mkdtemp's 0700 would become the result's mode
     try:
         yield tmp
+        kept = [Path(k) for k in keep if Path(k).exists()]
+        for entry in tmp.iterdir():
+            target = out / entry.name
+            if target.exists() and any(target.samefile(k) for k in kept):
+                raise InputError(
+                    option,
+                    str(out),
+                    f"a folder where the results do not replace the measured data {target} "
+                    f"(the {entry.name} written)",
+                )
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -225,6 +225,7 @@ def analyze(
     d = resolve(design)
     vel_opts = _velocity_options(savgol_window, savgol_order, velocity)
     trs = _read(traces, columns, units, fill_gaps, sample_rate, force_offset)
+    measured = [*traces, *_sidecars(traces)]  # the results never replace them
     if _kind(trs) == "damper":
         from ..analysis.damper import compare_damper
 
@@ -240,7 +241,7 @@ def analyze(
             )
             for tr in trs
         ]
-        with staged_folder(out) as tmp:  # a failure half way leaves no folder that looks done
+        with staged_folder(out, measured) as tmp:  # a failure half way leaves nothing done
             page = out / write_damper_analysis(results, tmp, valve, meta=meta).name
         for r in results:
             e = r["dissipated_per_cycle [J]"]
@@ -269,7 +270,7 @@ def analyze(
             )
             bar.advance(task)
         bar.add_task("writing tables, figures and HTML")
-        with staged_folder(out) as tmp:
+        with staged_folder(out, measured) as tmp:
             page = out / write_analysis(comparisons, tmp, meta=meta).name
 
     def kpa(e):
