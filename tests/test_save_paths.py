@@ -10,6 +10,8 @@ import difflib
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import mrshock
 from mrshock.design import design_from_dict, design_to_dict, load_design, save_design, template
@@ -70,6 +72,30 @@ def test_a_curve_source_must_be_text(kang):
     data["fluid"]["yield_stress"]["source"] = 35
     with pytest.raises(DesignError, match=r"^fluid\.yield_stress\.source: got 35, expected a text"):
         design_from_dict(data)
+
+
+def test_a_geometric_fields_source_must_be_text(kang):
+    data = design_to_dict(kang)
+    data["field"] = {"kind": "circuit", "current_range": ["0 A", "1.5 A"], "source": 1}
+    with pytest.raises(DesignError, match=r"^field\.source: got 1, expected a text string"):
+        design_from_dict(data)
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(source=st.text(st.characters(blacklist_categories=("Cs",)), max_size=40))
+def test_any_source_text_round_trips(kang, tmp_path_factory, source):
+    """Whatever the user wrote (quotes, backslashes, newlines, control and non-ASCII characters),
+    a curve's source reads back the same from a plain save and from a rewrite of their file."""
+    folder = tmp_path_factory.mktemp("source")
+    data = design_to_dict(kang)
+    data["fluid"]["plastic_viscosity_curve"] = VISCOSITY_TABLE | {"source": source}
+    d = design_from_dict(data)
+    plain = load_design(save_design(d, folder / "plain.toml"))
+    assert plain.fluid.viscosity_curve.source == source
+    user, _ = _user_design(folder)
+    rewritten = load_design(save_design(d, folder / "rewritten.toml", based_on=user))
+    assert rewritten.fluid.viscosity_curve.source == source
+    assert rewritten == plain == d
 
 
 def test_a_curve_without_source_writes_none(kang):
