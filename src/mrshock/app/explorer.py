@@ -1,7 +1,8 @@
 """The design explorer: sliders for current, velocity range, geometry and fluid; live curves of
 pressure drop, damping force and flow split; the design checks; controllable force and dynamic
-range; a drop test on demand; saving the edited design as TOML (never over an existing file unless
-asked). Every number shown comes from the public API at the slider values.
+range; a drop test on demand; saving the edited design as TOML (over the text of the design file
+it was started from, comments kept; never over an existing file unless asked). Every number shown
+comes from the public API at the slider values.
 """
 
 from __future__ import annotations
