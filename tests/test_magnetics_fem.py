@@ -264,6 +264,10 @@ def test_cli_field_writes_design_the_core_model_reads(tmp_path):
     h = design.field_strength(np.array([0.5, 1.0, 1.5]))
     assert np.allclose(h / 1e3, data["mean H [kA/m]"], rtol=1e-6)
     assert data["coil resistance [ohm]"] > 10
+    # the fitted curve says where it comes from; Eq 36's source is not left on it
+    assert design.field.source.startswith("mrshock field (NGSolve FEM): mean pole field at ")
+    assert design.field.source.endswith(" 1.5 A, cubic fit")
+    assert 'source = "Kang et al. 2021, Eq 36' not in out.read_text()
     assert main(["field", "kang2021", "--current", "-1,1"]) == 2
     assert main(["field", "kang2021", "--current", "1", "--write-design", str(out)]) == 2
 

@@ -109,7 +109,7 @@ def build_valve_model(design, settings: MagneticsSettings | None = None) -> Valv
     )
 
 
-def fit_field_curve(currents, mean_field, degree: int = 3) -> PolynomialCurve:
+def fit_field_curve(currents, mean_field, degree: int = 3, source: str = "") -> PolynomialCurve:
     """Least-squares fit H(I) = a1 I + a2 I^2 + a3 I^3 (Eq 36's form: no constant, H(0) = 0).
 
     Parameters
@@ -118,6 +118,10 @@ def fit_field_curve(currents, mean_field, degree: int = 3) -> PolynomialCurve:
         I [A], at least ``degree`` distinct non-zero values, all >= 0.
     mean_field : array_like
         Mean pole field H [A/m] at those currents.
+    degree : int
+        Highest power of I [-].
+    source : str
+        Where H came from, kept as the curve's ``source`` (written into a design file).
 
     Returns
     -------
@@ -149,6 +153,7 @@ def fit_field_curve(currents, mean_field, degree: int = 3) -> PolynomialCurve:
         y_unit="kA/m",
         x_scale=1.0,
         y_scale=1e3,
+        source=source,
     )
     try:
         validate_curve(curve, "field", zero_at_origin=True)
@@ -401,7 +406,9 @@ def field_curve(
     if fit is None:
         fit = np.unique(i_all[i_all > 0]).size >= 3
     if fit:
-        curve = fit_field_curve(i_all, out["H"])
+        at = ", ".join(f"{i:g}" for i in np.unique(i_all))
+        how = f"mrshock field (NGSolve FEM): mean pole field at {at} A, cubic fit"
+        curve = fit_field_curve(i_all, out["H"], source=how)
         err = float(np.max(np.abs(curve.evaluate(i_all) - out["H"])))
     res = coil_resistance(design, s)["resistance"]
     return FieldCurveResult(
