@@ -364,3 +364,129 @@ def test_analyze_never_replaces_the_measured_data(kang, tmp_path, capsys):
     out = tmp_path / "results"
     assert main(["analyze", str(trace), "--out", str(out)]) == 0
     assert (out / "damper.csv").exists() and trace.read_bytes() == before
+
+
+# --------------------------------------------------------------------------------------------------
+# A long command reads the file it writes over at its start: the file going or changing during
+# the run loses nothing of the result, and the user's comments are those it started from
+# --------------------------------------------------------------------------------------------------
+
+
+def _user_rig(folder):
+    from mrshock.droptest.rig import rig_text
+
+    user = "# my drop tower, bay B\n" + rig_text("kang2021").text
+    path = folder / "myrig.toml"
+    path.write_text(user, encoding="utf-8")
+    return path, user
+
+
+def _body(path) -> str:
+    """A written file's text after the provenance record stamped on top."""
+    return path.read_text(encoding="utf-8").partition("\n\n")[2]
+
+
+def test_a_source_text_read_before_saves_after_its_file_went(kang, tmp_path):
+    """The text read by design_text (or rig_text) is what save_design (save_rig) writes over,
+    with the file gone or changed since; a file that cannot be read is refused when read, naming
+    based_on, as save_design refuses it."""
+    from mrshock.design import design_text
+    from mrshock.droptest import load_rig, save_rig
+    from mrshock.droptest.rig import rig_text
+    from mrshock.schema import SourceText, based_on_text
+
+    path, user = _user_design(tmp_path)
+    rig_path, rig_user = _user_rig(tmp_path)
+    base = design_text(path)
+    rig_base = rig_text(rig_path)
+    assert base == SourceText(user, str(path)) and rig_base == SourceText(rig_user, str(rig_path))
+    assert based_on_text(base, (), str) is base
+    path.unlink()
+    rig_path.write_text("[masses\n", encoding="utf-8")  # no longer TOML
+    moved = kang.updated({"geometry.orifice_gap": "2.6 mm"})
+    out = save_design(moved, tmp_path / "out.toml", based_on=base)
+    assert _changed_lines(user, out.read_text(encoding="utf-8")) == [
+        '- orifice_gap = "2.45 mm"            # t_o',
+        '+ orifice_gap = "2.6 mm"            # t_o',
+    ]
+    assert load_design(out) == moved
+    rig = load_rig("kang2021").updated(friction=123.0)
+    rig_out = save_rig(rig, tmp_path / "rig_out.toml", based_on=rig_base)
+    assert rig_out.read_text(encoding="utf-8").startswith("# my drop tower, bay B\n")
+    assert load_rig(rig_out) == rig
+    with pytest.raises(DesignError, match=r"^based_on: got '.*mine\.toml', expected a readable"):
+        design_text(path)
+
+
+def test_losses_write_design_keeps_the_text_it_started_from(tmp_path, monkeypatch, capsys):
+    """`losses --write-design` with the design file changed while the losses are computed (as in
+    a CFD run) writes what an undisturbed run writes: the user's file as it was when the command
+    started, with the new coefficients; the change made meanwhile is not in it."""
+    import mrshock.cfd
+    from mrshock.cli import main
+
+    path, user = _user_design(tmp_path)
+    undisturbed = tmp_path / "same.toml"
+    undisturbed.write_text(user, encoding="utf-8")
+
+    def run(design, name):
+        out = tmp_path / f"{name}.toml"
+        args = ["losses", str(design), "--method", "handbook", "--out", str(tmp_path / name)]
+        assert main([*args, "--write-design", str(out)]) == 0
+        capsys.readouterr()
+        return out
+
+    expected = run(undisturbed, "undisturbed")
+    compute = mrshock.cfd.run_loss_cases
+
+    def altered_meanwhile(*args, **kwargs):
+        path.write_text(user.replace("# my damper, build 7", "# someone else's"), encoding="utf-8")
+        return compute(*args, **kwargs)
+
+    monkeypatch.setattr(mrshock.cfd, "run_loss_cases", altered_meanwhile)
+    written = run(path, "altered")
+    assert "# someone else's" in path.read_text(encoding="utf-8")  # the change was made
+    assert _body(written) == _body(expected)
+    assert "# my damper, build 7" in _body(written)
+    assert load_design(written) == load_design(expected)
+
+
+def test_design_optimize_writes_its_result_after_the_base_files_went(tmp_path, monkeypatch):
+    """`design optimize` with its base design deleted and its base rig broken during the run
+    writes the whole study; best.toml and best_rig.toml keep the base files' comments."""
+    pytest.importorskip("pymoo", reason="pymoo not installed (extra 'synthesis')")
+    import importlib
+
+    from mrshock.cli import main
+    from mrshock.synthesis import requirements_template
+
+    optimizer = importlib.import_module("mrshock.synthesis.optimize")  # the name is a function's
+
+    design, user = _user_design(tmp_path)
+    rig, rig_user = _user_rig(tmp_path)
+    req = tmp_path / "req.toml"
+    text = requirements_template()
+    for key, name, value in (("base_design", "kang2021", design), ("base_rig", "kang2021", rig)):
+        assert f'{key} = "{name}"' in text
+        text = text.replace(f'{key} = "{name}"', f'{key} = "{value.as_posix()}"')
+    req.write_text(text, encoding="utf-8")
+    search, ran = optimizer.run_nsga, []
+
+    def files_gone_meanwhile(*args, **kwargs):
+        design.unlink()
+        rig.write_text("[masses\n", encoding="utf-8")
+        ran.append(True)
+        return search(*args, **kwargs)
+
+    monkeypatch.setattr(optimizer, "run_nsga", files_gone_meanwhile)
+    out = tmp_path / "study"
+    args = ["design", "optimize", str(req), "--out", str(out), "--budget", "20"]
+    assert main([*args, "--population", "20", "--verify", "none"]) == 0
+    assert ran and not design.exists()
+    best = _body(out / "best.toml")
+    assert best.startswith("# my damper, build 7\n") and "# mu (my note: lot 42)" in best
+    kept = [line for line in user.splitlines() if line.startswith("#")]
+    assert [line for line in best.splitlines() if line.startswith("#")] == kept
+    rig_kept = [line for line in rig_user.splitlines() if line.startswith("#")]
+    assert [x for x in _body(out / "best_rig.toml").splitlines() if x.startswith("#")] == rig_kept
+    assert load_design(out / "best.toml").geometry.strut_inner_diameter == pytest.approx(0.057)

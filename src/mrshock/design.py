@@ -413,15 +413,31 @@ def design_to_dict(design: Design) -> dict:
     return out
 
 
-def save_design(design: Design, path: str | Path, based_on: str | Path | None = None) -> Path:
+def save_design(
+    design: Design, path: str | Path, based_on: str | Path | schema.SourceText | None = None
+) -> Path:
     """Write a design as a TOML file with units; :func:`load_design` reads it back equal.
 
-    ``based_on``: the design file (a path, or a built-in design's name) the design came from; its
-    comments and layout are kept and only the values that changed are rewritten
-    (:func:`mrshock.schema.write_toml`). DesignError naming ``based_on`` if that file cannot be
-    read or is not TOML; ``path`` is then left as it was."""
-    text, origin = schema.based_on_text(based_on, BUILTIN_DESIGNS, _builtin_text)
+    ``based_on``: the design file (a path, or a built-in design's name) the design came from, or
+    its text read before a long run (:func:`design_text`); its comments and layout are kept and
+    only the values that changed are rewritten (:func:`mrshock.schema.write_toml`). DesignError
+    naming ``based_on`` if that file cannot be read or is not TOML; ``path`` is then left as it
+    was."""
+    text, origin = design_text(based_on)
     return schema.write_toml(design_to_dict(design), path, text, origin)
+
+
+def design_text(based_on: str | Path | schema.SourceText | None) -> schema.SourceText:
+    """The text of the design file ``based_on`` (a path or a built-in design's name), read now:
+    a long command reads it at its start and gives it to :func:`save_design` at its end, so that
+    the file deleted or changed meanwhile loses nothing of the run's result and the user's
+    comments are those of the file the run started from.
+
+    Raises
+    ------
+    DesignError
+        ``based_on`` cannot be read (naming it)."""
+    return schema.based_on_text(based_on, BUILTIN_DESIGNS, _builtin_text)
 
 
 def _builtin_text(name: str) -> str:
@@ -441,6 +457,7 @@ __all__ = [
     "LossCoefficients",
     "as_design",
     "design_from_dict",
+    "design_text",
     "design_to_dict",
     "load_design",
     "registry",

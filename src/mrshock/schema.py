@@ -42,6 +42,7 @@ import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import MISSING, dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 from .bounds import Bound, bound_for, check_hard
 from .errors import DesignError, ModelRangeWarning, MrshockError
@@ -648,16 +649,31 @@ def rewrite_toml(data: Mapping, based_on: str, origin: str = "the user's file") 
     return tomlkit.dumps(doc)
 
 
-def based_on_text(based_on: str | Path | None, builtins, builtin_text: Callable[[str], str]):
-    """(text, name) of the file a record came from, for :func:`write_toml`: (None, None) for
-    ``None``; for a built-in's name (one of ``builtins``) ``builtin_text(name)``; else the file
-    at that path, read now (DesignError naming ``based_on`` if it cannot be)."""
+class SourceText(NamedTuple):
+    """The text of the file a record came from (``text``, None for no file) and the name it was
+    read from (``origin``): read once, before a long run, so that the file going or changing
+    during the run changes nothing of what is written over it at the end (:func:`based_on_text`
+    passes it through as it is)."""
+
+    text: str | None
+    origin: str | None
+
+
+def based_on_text(
+    based_on: str | Path | SourceText | None, builtins, builtin_text: Callable[[str], str]
+) -> SourceText:
+    """The :class:`SourceText` of the file a record came from, for :func:`write_toml`: no text
+    for ``None``; ``based_on`` itself if it is a SourceText already (read before the run); for a
+    built-in's name (one of ``builtins``) ``builtin_text(name)``; else the file at that path,
+    read now (DesignError naming ``based_on`` if it cannot be)."""
     if based_on is None:
-        return None, None
+        return SourceText(None, None)
+    if isinstance(based_on, SourceText):
+        return based_on
     if isinstance(based_on, str) and based_on in builtins:
-        return builtin_text(based_on), f"built-in {based_on}"
+        return SourceText(builtin_text(based_on), f"built-in {based_on}")
     try:
-        return Path(based_on).read_text(encoding="utf-8"), str(based_on)
+        return SourceText(Path(based_on).read_text(encoding="utf-8"), str(based_on))
     except (OSError, UnicodeDecodeError) as exc:
         why = getattr(exc, "strerror", None) or str(exc)
         raise DesignError(
@@ -685,6 +701,7 @@ def write_toml(
 
 __all__ = [
     "NOTE_KEYS",
+    "SourceText",
     "Spec",
     "based_on_text",
     "check_keys",

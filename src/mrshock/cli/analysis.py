@@ -377,6 +377,7 @@ def fit(
     Jacobian and bootstrap intervals; exit status 1 if a parameter lies on its bound, an
     interval is wider than ten times its value, or the residual exceeds the data's scale."""
 
+    from ..design import design_text
     from ..designs import resolve
     from ..errors import InputError
     from ..identification import PARAMETERS, identify, identify_rig
@@ -384,6 +385,7 @@ def fit(
     inputs = [design, rig, *traces]
     provenance = command_provenance({"design": design, "rig": rig, "traces": traces})
     d = resolve(design)
+    base = design_text(design)  # read now: the file may go or change during the fit
     names = [] if params is None else [p.strip() for p in params.split(",") if p.strip()]
     if params is not None and not names:
         raise InputError("--params", params, "at least one parameter, e.g. mu,tau0")
@@ -457,7 +459,7 @@ def fit(
             from ..design import save_design
             from ..provenance import stamp_toml
 
-            fitted = save_design(d.updated(result.design_changes()), out, based_on=design)
+            fitted = save_design(d.updated(result.design_changes()), out, based_on=base)
             written.insert(0, stamp_toml(fitted, provenance))
         else:
             from ..analysis.damper import fitted_viscosity_design
@@ -467,7 +469,7 @@ def fit(
                 from ..design import save_design
                 from ..provenance import stamp_toml
 
-                saved = save_design(fitted, out, based_on=design)
+                saved = save_design(fitted, out, based_on=base)
                 written.insert(0, stamp_toml(saved, provenance))
                 summary["plastic_viscosity_curve"] = why
                 _write_summary(out.with_suffix(".json"), summary, provenance)
@@ -494,10 +496,13 @@ def fit(
         out = _fit_outputs(out, force, inputs, (".residuals.png", ".json"), sidecars)
     if rig_names:
         from .._files import output_file
+        from ..droptest import load_rig
+        from ..droptest.rig import rig_text
 
         rig_out = output_file(
             rig_out, "--rig-out", force, suffixes=(".toml",), inputs=inputs, keep=sidecars
         )
+        rig, rig_base = load_rig(rig), rig_text(rig)  # read now, as the design
         if design_names and rig_out.resolve() == out.resolve():
             raise InputError(
                 "--rig-out", str(rig_out), "a file other than --out (the fitted design goes there)"
@@ -548,7 +553,7 @@ def fit(
         from ..design import save_design
         from ..provenance import stamp_toml
 
-        stamp_toml(save_design(d, out, based_on=design), provenance)
+        stamp_toml(save_design(d, out, based_on=base), provenance)
         result.plot_residuals(out.with_suffix(".residuals.png"))
         _write_summary(out.with_suffix(".json"), result.to_record(), provenance)
         for p in result.params:
@@ -570,7 +575,7 @@ def fit(
     if rig_result is not None:
         from ..provenance import stamp_toml
 
-        stamp_toml(rig_result.save(rig_out, based_on=rig), provenance)
+        stamp_toml(rig_result.save(rig_out, based_on=rig_base), provenance)
         for p in rig_result.params:
             lo, hi = rig_result.ci[p]
             typer.echo(

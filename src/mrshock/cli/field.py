@@ -78,11 +78,15 @@ def field(
         plot = output_file(plot, "--plot", force, suffixes=_figure_suffixes())
     if json_out is not None:
         json_out = output_file(json_out, "--json", force, suffixes=(".json",))
+    from ..design import design_text
+
     d = resolve(design)
+    # read now, for --write-design: the file may go or change during the solve
+    base = None if write_design is None else design_text(design)
     currents = parse_values(current, "--current", "A")
     if method == "circuit":
         _circuit_report(
-            d, currents, write_design, json_out, command_provenance({"design": design}), design
+            d, currents, write_design, json_out, command_provenance({"design": design}), base
         )
         return
     settings = parse_settings(d.settings.get("magnetics"))
@@ -133,7 +137,7 @@ def field(
         from ..provenance import stamp_toml
 
         stamp_toml(
-            save_design(fitted, write_design, based_on=design),
+            save_design(fitted, write_design, based_on=base),
             command_provenance({"design": design}),
         )
         console.print(f"design with the fitted field curve written: {write_design}")
@@ -172,7 +176,7 @@ def _circuit_mean_field(design, currents):
         return None
 
 
-def _circuit_report(d, currents, write_design, json_out, provenance, source):
+def _circuit_report(d, currents, write_design, json_out, provenance, base):
     import json
 
     import numpy as np
@@ -219,7 +223,7 @@ def _circuit_report(d, currents, write_design, json_out, provenance, source):
         from ..provenance import stamp_toml
 
         circuit_design = d.updated({"field": GeometricField("circuit", (0.0, top))})
-        stamp_toml(save_design(circuit_design, write_design, based_on=source), provenance)
+        stamp_toml(save_design(circuit_design, write_design, based_on=base), provenance)
         console.print(f'design with [field] kind = "circuit" (0-{top:g} A) written: {write_design}')
     if json_out is not None:
         record = {**res.to_record(), "provenance": provenance}

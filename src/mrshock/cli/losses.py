@@ -52,6 +52,7 @@ def losses(
     from .. import save_design
     from .._files import output_file, output_folder
     from ..cfd import run_loss_cases
+    from ..design import design_text
     from ..designs import resolve
     from ..errors import InputError
     from ..provenance import stamp_toml
@@ -75,6 +76,7 @@ def losses(
         write_design = output_file(
             write_design, "--write-design", force, suffixes=(".toml",), inputs=[design]
         )
+        base = design_text(design)  # read now: the file may go or change during a CFD run
     out.mkdir(parents=True, exist_ok=True)
     results, summary = [], {}
     speeds = [
@@ -122,7 +124,7 @@ def losses(
     typer.echo(f"results: {out / 'losses.json'}")
     if write_design is not None:
         changes = design_changes(*results)
-        written = save_design(d.updated(changes), write_design, based_on=design)
+        written = save_design(d.updated(changes), write_design, based_on=base)
         path = stamp_toml(written, record)
         typer.echo(f"design written: {path}")
 

@@ -517,10 +517,17 @@ def rig_to_dict(rig: Rig) -> dict:
 def save_rig(rig, path, based_on=None):
     """Write a :class:`mrshock.droptest.Rig` as a TOML rig file (units with each value) that
     :func:`mrshock.droptest.load_rig` reads back. ``based_on``: the rig file this rig came from
-    (a path or a built-in rig's name), whose comments and layout the file keeps and whose
-    unchanged values stay as written (:func:`mrshock.schema.write_toml`)."""
-    text, origin = schema.based_on_text(based_on, BUILTIN_RIGS, _builtin_rig_text)
+    (a path or a built-in rig's name), or its text read before a long run (:func:`rig_text`),
+    whose comments and layout the file keeps and whose unchanged values stay as written
+    (:func:`mrshock.schema.write_toml`)."""
+    text, origin = rig_text(based_on)
     return schema.write_toml(rig_to_dict(rig), path, text, origin)
+
+
+def rig_text(based_on) -> schema.SourceText:
+    """The text of the rig file ``based_on`` (a path or a built-in rig's name), read now, for
+    :func:`save_rig` at the end of a long run (as :func:`mrshock.design.design_text`)."""
+    return schema.based_on_text(based_on, BUILTIN_RIGS, _builtin_rig_text)
 
 
 def load_rig(spec: str | Path = "kang2021") -> Rig:

@@ -178,6 +178,8 @@ class OptimizationResult:
     ``pareto``: one row per non-dominated design (variables, metrics, objectives, constraints,
     units in the headers); ``chosen``: the knee and the best design of each objective;
     ``baseline``: the base design on the base rig judged under the same requirements;
+    ``base_texts``: the base design's and base rig's :class:`~mrshock.schema.SourceText`, read
+    at the start, which the written designs and rigs keep the comments of;
     ``verification``: rows of :func:`mrshock.synthesis.verify.verify_designs` (empty without).
     """
 
@@ -188,6 +190,7 @@ class OptimizationResult:
     evaluations: int
     seconds: float
     seed: int
+    base_texts: tuple
     verification: tuple = ()
 
     @property
@@ -285,8 +288,13 @@ def optimize(
     req = (
         requirements if isinstance(requirements, Requirements) else load_requirements(requirements)
     )
+    from ..design import design_text
+    from ..droptest.rig import rig_text
+
     t0 = time.perf_counter()
     base, rig = prepare(req)
+    # read once, now: a base file deleted or changed during the run loses nothing at the end
+    base_texts = (design_text(req.base_design), rig_text(req.base_rig))
     names = list(req.variables)
     lower = np.array([req.variables[p][0] for p in names])
     upper = np.array([req.variables[p][1] for p in names])
@@ -326,6 +334,7 @@ def optimize(
         evaluations=int(n_eval),
         seconds=time.perf_counter() - t0,
         seed=seed,
+        base_texts=base_texts,
     )
 
 

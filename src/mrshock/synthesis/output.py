@@ -237,6 +237,7 @@ def write_outputs(result, out, provenance_record=None) -> dict:
 
     record = provenance_record or provenance({"requirements": result.requirements.name})
     out = Path(out)
+    design_base, rig_base = result.base_texts  # the base files' comments, as read at the start
     with staged_folder(out) as tmp:
         result.pareto.to_csv(tmp / "pareto.csv", index=False)
         frames = []
@@ -250,9 +251,8 @@ def write_outputs(result, out, provenance_record=None) -> dict:
             if ch is result.best:
                 names.append(("best.toml", "best_rig.toml"))
             for dname, rname in names:
-                req = result.requirements  # the base files' comments are kept
-                stamp_toml(save_design(ch.design, tmp / dname, req.base_design), record)
-                stamp_toml(save_rig(ch.rig, tmp / rname, req.base_rig), record)
+                stamp_toml(save_design(ch.design, tmp / dname, design_base), record)
+                stamp_toml(save_rig(ch.rig, tmp / rname, rig_base), record)
         if result.verification:
             rows = [
                 {
