@@ -347,6 +347,25 @@ def test_fit_refuses_one_file_for_the_design_and_the_rig(drop_trace, tmp_path, c
     assert not same.exists()
 
 
+def test_fit_refuses_a_missing_rig_before_the_work(drop_trace, tmp_path, monkeypatch, capsys):
+    """Fitting design and rig fields with a --rig file that is not there: refused naming --rig
+    before the design fit starts (the rig file is read at the start, as the design), nothing
+    written."""
+    import mrshock.identification
+    from mrshock.cli import main
+
+    def no_fit(*args, **kwargs):
+        raise AssertionError("the design fit ran before the rig was checked")
+
+    monkeypatch.setattr(mrshock.identification, "identify", no_fit)
+    out, rig_out = tmp_path / "f.toml", tmp_path / "r.toml"
+    args = ["fit", str(drop_trace), "--params", "mu,rig.friction", "--rig", str(tmp_path / "no")]
+    assert main([*args, "--out", str(out), "--rig-out", str(rig_out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(f"error: --rig: got '{tmp_path / 'no'}'")
+    assert not out.exists() and not rig_out.exists()
+
+
 def test_analyze_never_replaces_the_measured_data(kang, tmp_path, capsys):
     """`analyze folder/damper.csv --out folder --force`: the results' damper.csv would replace
     the damper test itself. Refused naming --out and the file; the trace and the folder are as
