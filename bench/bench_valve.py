@@ -43,6 +43,7 @@ from _common import timings as _timings
 from mrshock import valve
 from mrshock._jit import free_cores
 from mrshock.hydraulics import valve_constants
+from mrshock.valve import FlowSplit
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from _valve_frozen import compile_frozen_kernel, valve_point_frozen
@@ -135,11 +136,20 @@ def main():
             old_best = one_thread(
                 lambda losses=losses, flow=flow: timings(lambda: old(losses, flow))
             )
-            for into in ("new", "out="):
+            for into in ("new", "out=", "both") if flow else ("new", "out="):
+                # "both": Q_o and Q_b into two new arrays, as flow_split returned them before
+                # FlowSplit (which gives Q_b on access)
                 out = (ready if flow else ready[0]) if into == "out=" else None
+                if into == "both":
 
-                def call(x=v, losses=losses, fn=fn, out=out):
-                    return fn(design, x, grid_i, losses, out=out)
+                    def call(x=v, losses=losses):
+                        pair = (np.empty(ready[0].shape), np.empty(ready[0].shape))
+                        return mrshock.flow_split(design, x, grid_i, losses, out=pair)
+
+                else:
+
+                    def call(x=v, losses=losses, fn=fn, out=out):
+                        return fn(design, x, grid_i, losses, out=out)
 
                 best, median = one_thread(lambda call=call: timings(call))
                 shuffled_best = one_thread(lambda call=call: timings(lambda: call(shuffled), 3))
@@ -152,8 +162,21 @@ def main():
                 )
     print(
         "  aims: >= 3e8 evaluations/s, >= 1000x the loop, <= 10 B/eval; x old: against the old "
-        "kernel\n  writing into ready arrays. flow_split gives two numbers (Q_o, Q_b) per "
-        "evaluation: 16 B of new output, 0 with out="
+        "kernel\n  writing into ready arrays. flow_split's new output is Q_o (8 B) and a copy of the "
+        "velocities (2 B at 4 currents),\n  Q_b by continuity on access; 'both' writes Q_o and Q_b "
+        "into two new arrays (its output before, 16 B)"
+    )
+    split = one_thread(lambda: mrshock.flow_split(design, v, grid_i))
+    t_bypass = timings(
+        lambda: (
+            FlowSplit(
+                split.orifice, velocity=v, diameter=design.geometry.strut_inner_diameter
+            ).bypass
+        )
+    )
+    print(
+        f"  flow_split's Q_b on first access (Q - Q_o, Eq 5): {n_evals / t_bypass[0]:.3e}/s "
+        f"(8 B/eval, as the pair of arrays had it)"
     )
 
     fresh = timings(lambda: np.empty((CURRENTS.size, v.size)).fill(1.0))

@@ -725,6 +725,10 @@ def valve_point(stroke_velocity, yield_stress, k):
     )
 
 
+#: What the kernel writes (its ``flow`` argument): the pressure drop (times a scale), the orifice
+#: flow Q_o only, or Q_o and the bypass flow Q_b.
+NO_FLOW, ORIFICE_FLOW, BOTH_FLOWS = 0, 1, 2
+
 #: Sign bit cleared: the bit pattern of |x| for a float64, whose integer order is the order of
 #: |x| (NaN above inf).
 ABS_MASK = 0x7FFFFFFFFFFFFFFF
@@ -744,8 +748,9 @@ def largest_magnitude(values, start, stop):
 
 @jitable
 def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
-    """At ``velocity[start:stop]`` by :func:`valve_point`: ``scale`` times P1 - P2 into ``out``,
-    or if ``flow`` Q_o into ``out`` and Q_b = Q - Q_o (Eq 5) into ``bypass``.
+    """At ``velocity[start:stop]`` by :func:`valve_point`, into ``out``: ``scale`` times P1 - P2
+    (``flow`` = :data:`NO_FLOW`), Q_o (:data:`ORIFICE_FLOW`), or Q_o and Q_b = Q - Q_o (Eq 5) into
+    ``bypass`` as well (:data:`BOTH_FLOWS`).
 
     ``yield_stress`` has one entry (for the whole row) or one per point. Each case is its own
     branch-free loop, so that it vectorises; ``scale`` = 1 or the area of Eq 3 multiplies exactly
@@ -757,19 +762,26 @@ def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
     per_point = yield_stress.size > 1
     v = velocity[start:stop]
     o = out[start:stop]
-    if flow and per_point:
+    if flow == BOTH_FLOWS and per_point:
         y = yield_stress[start:stop]
         b = bypass[start:stop]
         for j in range(v.size):
             qo = valve_point(v[j], y[j], k)[1]
             o[j] = qo
             b[j] = flow_rate_eq5(k.D1, v[j]) - qo
-    elif flow:
+    elif flow == BOTH_FLOWS:
         b = bypass[start:stop]
         for j in range(v.size):
             qo = valve_point(v[j], tau, k)[1]
             o[j] = qo
             b[j] = flow_rate_eq5(k.D1, v[j]) - qo
+    elif flow == ORIFICE_FLOW and per_point:
+        y = yield_stress[start:stop]
+        for j in range(v.size):
+            o[j] = valve_point(v[j], y[j], k)[1]
+    elif flow == ORIFICE_FLOW:
+        for j in range(v.size):
+            o[j] = valve_point(v[j], tau, k)[1]
     elif per_point:
         y = yield_stress[start:stop]
         for j in range(v.size):
@@ -797,8 +809,9 @@ def valve_rows(
 
     ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` (1 or R,
     13) the :class:`~mrshock.hydraulics.ValveConstants` of each row as an array (one row for the
-    whole call, or one per row where they vary with the current); ``bypass`` (R, n) if ``flow``,
-    else unused. Returns the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
+    whole call, or one per row where they vary with the current); ``flow`` as for
+    :func:`valve_row`; ``bypass`` (R, n) if ``flow`` is :data:`BOTH_FLOWS`, else unused. Returns
+    the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
     """
     speed = 0.0
     for r in range(row_start, row_stop):
@@ -991,8 +1004,8 @@ def _outputs(out, shape, flow, inputs):
     """The kernel's output arrays (out, bypass) of ``shape``: new ones, or the caller's ``out``
     (an array, or a pair for ``flow``) once checked (InputError naming ``out``), none of them
     overlapping one of ``inputs`` or each other."""
-    if out is None:
-        return np.empty(shape), np.empty(shape) if flow else None
+    if out is None:  # a new Q_o only: FlowSplit gives Q_b from it on access
+        return np.empty(shape), None
     given = tuple(out) if flow and isinstance(out, (tuple, list)) else (out,)
     for a in given:
         if not (
@@ -1019,9 +1032,10 @@ def _outputs(out, shape, flow, inputs):
 
 
 def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
-    """The compiled kernel over ``shape`` into ``out`` (and ``bypass`` if ``flow``), split over the
-    free cores for large calls; ``tau_row`` is ``tau`` as a 1-entry array if it has one entry, else
-    None; ``constants`` (13,) or (R, 13). Returns max |s_dot|."""
+    """The compiled kernel over ``shape`` into ``out`` (and ``bypass`` if ``flow`` is
+    :data:`BOTH_FLOWS`), split over the free cores for large calls; ``tau_row`` is ``tau`` as a
+    1-entry array if it has one entry, else None; ``constants`` (13,) or (R, 13). Returns
+    max |s_dot|."""
     n = shape[-1] if shape else 1
     if len(shape) == 1 and v.ndim == 1 and tau_row is not None and constants.ndim == 1:
         if n < PARALLEL_MIN_POINTS or free_cores() == 1:
@@ -1097,7 +1111,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
             return dp
         if output == FORCE:
             return damping_force_eq3(k.D1, dp)
-        return qo, flow_rate_eq5(k.D1, v) - qo
+        return FlowSplit(qo, flow_rate_eq5(k.D1, v) - qo)
     if type(current) in _FLOATS:
         i = float(current)
         if not math.isfinite(i):
@@ -1128,7 +1142,8 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
     if constants is not None and _use_kernel(size):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
         result, bypass = _outputs(out, shape, flow, (v, tau))
-        speed = _run_kernel(v, tau, tau_row, constants, scale, flow, shape, result, bypass)
+        mode = NO_FLOW if not flow else ORIFICE_FLOW if bypass is None else BOTH_FLOWS
+        speed = _run_kernel(v, tau, tau_row, constants, scale, mode, shape, result, bypass)
         if not math.isfinite(speed):
             finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     else:
@@ -1142,7 +1157,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         value = qo if flow else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
         result, bypass = _outputs(out, shape, flow, (v, tau))
         np.copyto(result, np.broadcast_to(value, shape))
-        if flow:
+        if bypass is not None:
             np.copyto(bypass, flow_rate_eq5(k.D1, v) - result)
         speed = float(np.max(np.abs(v))) if size else 0.0
     if speed > MAX_STROKE_VELOCITY:
@@ -1151,7 +1166,12 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         valve.warn_if_turbulent(speed, None if hook is None else float(np.min(hook(i))))
     if out is not None:
         return out
-    return (_out(result), _out(bypass)) if flow else _out(result)
+    if flow:
+        # Q_b is Q - Q_o of the velocities as given: kept (copied if they are the caller's array,
+        # which may change before Q_b is asked for)
+        caller = isinstance(stroke_velocity, np.ndarray) and np.may_share_memory(v, stroke_velocity)
+        return FlowSplit(_out(result), velocity=v.copy() if caller else v, diameter=k.D1)
+    return _out(result)
 
 
 _FLOATS = (float, int)
@@ -1202,11 +1222,76 @@ def flow_split(design, stroke_velocity, current=0.0, losses: str = "total", out=
 
     In compression all flow passes the orifice (Q_b = 0). In rebound they share the pressure drop
     (Eq 24 / 28); Q_o = 0 when the orifice is blocked up (§2.4). Arguments as for
-    :func:`pressure_drop`; ``out``, if given, is a pair of arrays (Q_o, Q_b) to write into. One
-    evaluation (a velocity and a current) gives two numbers, so new output takes 16 bytes per
-    evaluation; with ``out`` none.
+    :func:`pressure_drop`.
+
+    Returns
+    -------
+    FlowSplit
+        The pair (Q_o, Q_b) [m^3/s] (``q_o, q_b = flow_split(...)``), with Q_o computed and Q_b
+        given on access by continuity, Q_b = Q - Q_o (Eq 5): the same numbers, to the bit, as
+        computing both (:class:`FlowSplit`). New output takes 8 bytes per evaluation (a velocity
+        and a current) and a copy of the velocities; Q_b 8 more when asked for.
+        ``out``, if given, is a pair of arrays (Q_o, Q_b) that receives both, and is returned:
+        nothing is allocated.
     """
     return _evaluate(design, stroke_velocity, current, losses, SPLIT, out)
+
+
+class FlowSplit:
+    """The orifice and bypass flow rates of :func:`flow_split`: the pair (Q_o, Q_b) [m^3/s].
+
+    It unpacks, indexes and iterates as the tuple ``(orifice, bypass)`` and compares equal to it.
+    :attr:`orifice` is computed by the call; :attr:`bypass` is Q_b = Q - Q_o with Q = (pi/4)
+    D_1^2 s_dot (Eq 5), computed on first access (then kept) from the call's velocities. This is
+    the kernel's own formula for Q_b, so the numbers are the same to the bit; where the bypass
+    carries a small part of the flow its relative rounding error is about 1e-16 |Q / Q_b|, the
+    condition number of the split itself (near the bypass's block-up), which no double-precision
+    evaluation of Eq 24 avoids.
+
+    Attributes
+    ----------
+    orifice : float or ndarray
+        Q_o [m^3/s], negative in rebound, 0 where the orifice is blocked up (§2.4).
+    bypass : float or ndarray
+        Q_b [m^3/s], 0 in compression (recoil valve shut).
+    """
+
+    __slots__ = ("_bypass", "_diameter", "_velocity", "orifice")
+
+    def __init__(self, orifice, bypass=None, velocity=None, diameter=None):
+        self.orifice = orifice
+        self._bypass, self._velocity, self._diameter = bypass, velocity, diameter
+
+    @property
+    def bypass(self):
+        if self._bypass is None:
+            self._bypass = _out(
+                np.asarray(flow_rate_eq5(self._diameter, self._velocity) - self.orifice)
+            )
+            self._velocity = None
+        return self._bypass
+
+    def __len__(self):
+        return 2
+
+    def __iter__(self):
+        yield self.orifice
+        yield self.bypass
+
+    def __getitem__(self, index):
+        if index in (0, -2):
+            return self.orifice
+        return (self.orifice, self.bypass)[index]
+
+    def __eq__(self, other):
+        if isinstance(other, (FlowSplit, tuple)):
+            return tuple(self) == tuple(other)
+        return NotImplemented
+
+    __hash__ = None
+
+    def __repr__(self):
+        return f"FlowSplit(orifice={self.orifice!r}, bypass={self.bypass!r})"
 
 
 def damping_force(design, stroke_velocity, current=0.0, losses: str = "total", out=None):
