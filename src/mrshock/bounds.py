@@ -172,6 +172,17 @@ BOUNDS: tuple[Bound, ...] = (
         "a yield stress is not negative, and 10 MPa is a hundred times the strongest MR fluid",
         "without field MR fluids yield at 10-1000 Pa",
     ),
+    Bound(
+        "fluid.flow_index",
+        "dimensionless",
+        "",
+        1.0,
+        (0.1, 3.0),
+        (0.2, 1.2),
+        "a flow index at or below 0 gives no viscous drop, and outside 0.1-3 one power does not "
+        "describe a suspension's flow curve",
+        "MR fluids are shear-thinning or near Bingham, n of 0.2-1.2 (1 is the paper's Bingham)",
+    ),
     _curve_field("fluid.plastic_viscosity_curve.field"),
     Bound(
         "fluid.plastic_viscosity_curve.viscosity",

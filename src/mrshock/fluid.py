@@ -216,7 +216,7 @@ def _scaled_curve(curve: Curve, factor: float) -> Curve:
 
 @dataclass(frozen=True)
 class MRFluid:
-    """A Bingham-plastic MR fluid.
+    """A Bingham-plastic MR fluid (or Herschel-Bulkley, with ``flow_index`` n != 1).
 
     Parameters
     ----------
@@ -238,6 +238,11 @@ class MRFluid:
         Field-dependent plastic viscosity mu(H), Pa s against A/m (``[fluid.plastic_viscosity_curve]``,
         e.g. fitted to damper tests per current); ``None``: mu does not depend on the field, as
         in the paper.
+    flow_index : float
+        Herschel-Bulkley flow index n [-] (``[fluid] flow_index``, not in the paper): the valve's
+        viscous terms follow tau = tau_y + K gamma^n, mu being the apparent viscosity at
+        1000 1/s (:func:`mrshock.hydraulics.herschel_bulkley_viscosity`). Default 1, the
+        paper's Bingham fluid.
 
     Notes
     -----
@@ -284,6 +289,9 @@ class MRFluid:
         ),
         write=lambda curve: write_curve(curve, "field", "field", "viscosity"),
         doc="[fluid.plastic_viscosity_curve]: mu(H), scaled to mu (:meth:`viscosity`)",
+    )
+    flow_index: float = spec(
+        1.0, bound=True, warn=True, doc="n: Herschel-Bulkley flow index (1: Bingham, the paper's)"
     )
 
     def __post_init__(self):

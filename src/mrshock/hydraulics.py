@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ._cache import by_identity
-from ._jit import jitable
+from ._jit import jitable, maximum
 from .design import as_design
 from .inputs import stroke_velocity_array
 
@@ -239,6 +239,70 @@ def major_loss_coefficient_eq10(
         * valve_length
         / (math.pi * orifice_diameter * orifice_gap**3)
     )
+
+
+#: Reference shear rate of the Herschel-Bulkley consistency [1/s]: the plastic viscosity mu of a
+#: fluid with flow index n != 1 is its apparent viscosity at this wall shear rate (near the
+#: orifice's at 0.1 m/s in the paper's valve).
+SHEAR_RATE_REFERENCE = 1000.0
+
+
+@jitable
+def herschel_bulkley_viscosity(viscosity, flow_rate, mean_diameter, gap, flow_index):
+    """Apparent viscosity of a Herschel-Bulkley fluid in an annular slit (not in the paper):
+
+    mu_eff = mu (gamma_w / gamma_ref)^(n - 1),  gamma_w = 6 |Q| / (pi D t^2),
+
+    gamma_w the nominal (Newtonian) wall shear rate of slit flow through the gap t of mean
+    diameter D, gamma_ref = :data:`SHEAR_RATE_REFERENCE`. With it in place of mu, the major loss
+    (Eq 10, 22, linear in mu) and Yang's c (Eq 14) follow the Herschel-Bulkley law
+    tau = tau_y + K gamma^n with consistency K = mu gamma_ref^(1 - n) [Pa s^n]; n = 1 is the
+    paper's Bingham fluid (mu_eff = mu exactly). The one source of this law for both valves (the
+    symmetric damper valve, :mod:`mrshock.analysis.damper`, and the paper's, :mod:`mrshock.valve`).
+
+    Departure from exact Herschel-Bulkley slit flow: the viscosity is taken at the nominal wall
+    shear rate, not the true one, (2n + 1) / (3n) gamma_w for a power-law fluid
+    (Rabinowitsch-Mooney), so without yield stress the viscous drop is ((3n) / (2n + 1))^n times
+    the exact one (0.87 at n = 0.5, 1.19 at n = 1.5; tests/test_valve_hb.py checks this against
+    a numerical solution). The shear-rate ratio is floored at 1e-12, so that mu_eff stays finite
+    at no flow.
+
+    Parameters
+    ----------
+    viscosity : float or ndarray
+        mu [Pa s], the apparent viscosity at gamma_ref (the fluid's plastic viscosity).
+    flow_rate : float or ndarray
+        Flow through the gap Q [m^3/s]; its magnitude is used.
+    mean_diameter : float or ndarray
+        Mean diameter of the annulus D [m].
+    gap : float or ndarray
+        Gap t [m].
+    flow_index : float or ndarray
+        Herschel-Bulkley n [-], > 0; 1 is Bingham.
+
+    Returns
+    -------
+    float or ndarray
+        mu_eff [Pa s].
+
+    References
+    ----------
+    .. [1] Herschel, W.H.; Bulkley, R. Konsistenzmessungen von Gummi-Benzollösungen.
+           Kolloid-Z. 1926, 39, 291-300.
+    .. [2] Wang, X.; Gordaninejad, F. Flow analysis of field-controllable, electro- and
+           magneto-rheological fluids using Herschel-Bulkley model. J. Intell. Mater. Syst.
+           Struct. 1999, 10, 601-608.
+
+    Examples
+    --------
+    >>> print(herschel_bulkley_viscosity(0.290, 1e-3, 43.75e-3, 2.450e-3, 1.0))
+    0.29
+    >>> mu = herschel_bulkley_viscosity(0.290, 1e-3, 43.75e-3, 2.450e-3, 0.5)  # shear-thinning
+    >>> print(f"{mu:.4f} Pa s")
+    0.1075 Pa s
+    """
+    shear = 6.0 * abs(flow_rate) / (math.pi * mean_diameter * gap**2)
+    return viscosity * maximum(shear / SHEAR_RATE_REFERENCE, 1e-12) ** (flow_index - 1.0)
 
 
 @jitable

@@ -34,6 +34,7 @@ from .hydraulics import (
     LAMINAR_REYNOLDS_LIMIT,
     ValveConstants,
     flow_rate_eq5,
+    herschel_bulkley_viscosity,
     reynolds_number_eq6,
     valve_constants,
     valve_constants_from_array,
@@ -725,6 +726,133 @@ def valve_point(stroke_velocity, yield_stress, k):
     )
 
 
+@jitable
+def herschel_bulkley_path_drop(
+    major, minor, flow, yield_drop, viscosity, mean_diameter, gap, flow_index
+):
+    """|P1 - P2| [Pa] of one rebound path, the orifice (Eq 19) or the bypass (Eq 21), at a flow
+    of magnitude |Q| [m^3/s] through it, with the Herschel-Bulkley apparent viscosity
+    (:func:`~mrshock.hydraulics.herschel_bulkley_viscosity`) in its major loss, and the slope
+    d|dP|/d|Q| [Pa s/m^3]:
+
+    |dP| = C (mu_eff / mu) |Q| + C_m Q^2 + Y,  slope = n C (mu_eff / mu) + 2 C_m |Q|.
+
+    Parameters
+    ----------
+    major : float
+        The path's major loss coefficient at mu, C_1 (Eq 10) or C_4 (Eq 22) [Pa s/m^3]; both are
+        linear in mu.
+    minor : float
+        Its minor loss coefficient C_3 (Eq 20) or C_5 (Eq 23) [Pa s^2/m^6].
+    flow : float
+        |Q_o| or |Q_b| [m^3/s].
+    yield_drop : float
+        Its yield term Y [Pa] (:func:`orifice_yield_drop`, :func:`bypass_yield_drop`).
+    viscosity : float
+        mu [Pa s] of the constants (the apparent viscosity at 1000 1/s).
+    mean_diameter, gap : float
+        The path's annulus, D_o and t_o or D_b and t_b [m].
+    flow_index : float
+        Herschel-Bulkley n [-].
+    """
+    viscous = major * (
+        herschel_bulkley_viscosity(viscosity, flow, mean_diameter, gap, flow_index) / viscosity
+    )
+    return (
+        viscous * flow + minor * flow * flow + yield_drop,
+        flow_index * viscous + 2.0 * minor * flow,
+    )
+
+
+@jitable
+def valve_point_herschel_bulkley(stroke_velocity, yield_stress, k, flow_index, bypass_diameter):
+    """P1 - P2 [Pa] and Q_o [m^3/s] of :func:`valve_point` for a Herschel-Bulkley fluid of flow
+    index n (``[fluid] flow_index``, not in the paper), at one point (floats; compiled kernels
+    call it per point).
+
+    Each path's major loss and Yang's c take the apparent viscosity mu_eff at the path's own
+    nominal wall shear rate (:func:`~mrshock.hydraulics.herschel_bulkley_viscosity`; the same
+    law as the symmetric valve's, :func:`mrshock.analysis.damper.symmetric_pressure_drop`):
+
+    - Compression: Eq 15 with C_1 mu_eff / mu and Yang's c (Eq 14) at mu_eff, all through the
+      orifice.
+    - Rebound: the orifice (Eq 19) and the bypass (Eq 21, its own gap t_b and mean diameter D_b)
+      in parallel, each with its mu_eff; the yield terms keep the paper's 3.07 (NOTES item 4).
+      The blocked cases are :func:`valve_point`'s: the orifice is blocked where the bypass alone
+      carrying Q drops less than the orifice's yield term, the bypass where the orifice alone
+      drops less than the bypass's. Otherwise Eq 19 = Eq 21 is no longer a quadratic (Eq 24);
+      its root is found by Newton's method safeguarded by bisection
+      (:func:`herschel_bulkley_path_drop` gives the slopes; the difference of the two drops is
+      increasing in the unknown, so the bracket always holds the one root), from Eq 24's Bingham
+      root, to a relative step of 1e-15. The unknown is the flow of the path that carries less
+      (as Eq 24's root says), so that it is found to that relative step however small it is;
+      dP is taken on the other path, as in :func:`valve_point`.
+
+    At n = 1 this is the paper's model to rounding; the public functions use :func:`valve_point`
+    there (bit for bit today's numbers).
+    """
+    q = flow_rate_eq5(k.D1, stroke_velocity)
+    if stroke_velocity == 0.0:
+        return 0.0, 0.0
+    if q > 0.0:
+        mu = herschel_bulkley_viscosity(k.mu, q, k.D_o, k.t_o, flow_index)
+        c = yang_c_eq14(mu, q, k.D_o, k.t_o, yield_stress)
+        dp = compression_pressure_drop_eq15(
+            k.C1 * (mu / k.mu), k.C2, q, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
+        )
+        return dp, q
+    total = -q
+    y_o = orifice_yield_drop(yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L)
+    y_b = bypass_yield_drop(k.tau0, k.t_b, k.L)
+    all_bypass = herschel_bulkley_path_drop(
+        k.C4, k.C5, total, y_b, k.mu, bypass_diameter, k.t_b, flow_index
+    )[0]
+    if all_bypass <= y_o:  # the orifice blocked up (§2.4)
+        return -all_bypass, 0.0
+    all_orifice = herschel_bulkley_path_drop(
+        k.C1, k.C3, total, y_o, k.mu, k.D_o, k.t_o, flow_index
+    )[0]
+    if all_orifice <= y_b:  # the bypass blocked
+        return -all_orifice, q
+    # unknown: the flow u of the path that carries less (Bingham's root, Eq 24, tells which), so
+    # that it is found to a relative step however small it is; the other path carries |Q| - u
+    x = -orifice_flow_rebound_eq24(k.C1, k.C3, k.C4, k.C5, q, y_o - y_b)
+    small_bypass = x > 0.5 * total
+    if small_bypass:
+        c_s, m_s, y_s, d_s, t_s = k.C4, k.C5, y_b, bypass_diameter, k.t_b
+        c_l, m_l, y_l, d_l, t_l = k.C1, k.C3, y_o, k.D_o, k.t_o
+        u = total - x
+    else:
+        c_s, m_s, y_s, d_s, t_s = k.C1, k.C3, y_o, k.D_o, k.t_o
+        c_l, m_l, y_l, d_l, t_l = k.C4, k.C5, y_b, bypass_diameter, k.t_b
+        u = x
+    lo, hi = 0.0, total
+    if not lo < u < hi:
+        u = 0.5 * total
+    for _ in range(200):
+        g_s, slope_s = herschel_bulkley_path_drop(c_s, m_s, u, y_s, k.mu, d_s, t_s, flow_index)
+        g_l, slope_l = herschel_bulkley_path_drop(
+            c_l, m_l, total - u, y_l, k.mu, d_l, t_l, flow_index
+        )
+        h = g_s - g_l  # increasing in u
+        if h == 0.0:
+            break
+        if h < 0.0:
+            lo = u
+        else:
+            hi = u
+        new = u - h / (slope_s + slope_l)
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        done = abs(new - u) <= 1e-15 * new or hi - lo <= 1e-15 * hi
+        u = new
+        if done:
+            break
+    # dP on the path that carries more (its flow has no cancellation)
+    dp = herschel_bulkley_path_drop(c_l, m_l, total - u, y_l, k.mu, d_l, t_l, flow_index)[0]
+    return -dp, -(total - u) if small_bypass else -u
+
+
 #: What the kernel writes (its ``flow`` argument): the pressure drop (times a scale), the orifice
 #: flow Q_o only, or Q_o and the bypass flow Q_b.
 NO_FLOW, ORIFICE_FLOW, BOTH_FLOWS = 0, 1, 2
@@ -747,7 +875,9 @@ def largest_magnitude(values, start, stop):
 
 
 @jitable
-def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
+def valve_row(
+    velocity, yield_stress, k, scale, flow, out, bypass, start, stop, flow_index, bypass_diameter
+):
     """At ``velocity[start:stop]`` by :func:`valve_point`, into ``out``: ``scale`` times P1 - P2
     (``flow`` = :data:`NO_FLOW`), Q_o (:data:`ORIFICE_FLOW`), or Q_o and Q_b = Q - Q_o (Eq 5) into
     ``bypass`` as well (:data:`BOTH_FLOWS`).
@@ -757,11 +887,26 @@ def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
     as :func:`damping_force_eq3` does. The loops run over slices from index 0, so that numba knows
     every index is non-negative: from ``start`` it would wrap negative indices, and the vectorised
     loop would gather its loads and scatter its stores (half the speed).
+
+    ``flow_index`` n != 1: a Herschel-Bulkley fluid, by :func:`valve_point_herschel_bulkley`
+    (an iteration per point in rebound, one loop that does not vectorise), with the bypass's mean
+    diameter ``bypass_diameter`` [m].
     """
     tau = yield_stress[0]
     per_point = yield_stress.size > 1
     v = velocity[start:stop]
     o = out[start:stop]
+    if flow_index != 1.0:
+        for j in range(v.size):
+            y = yield_stress[start + j] if per_point else tau
+            dp, qo = valve_point_herschel_bulkley(v[j], y, k, flow_index, bypass_diameter)
+            if flow == NO_FLOW:
+                o[j] = scale * dp
+            else:
+                o[j] = qo
+            if flow == BOTH_FLOWS:
+                bypass[start + j] = flow_rate_eq5(k.D1, v[j]) - qo
+        return
     if flow == BOTH_FLOWS and per_point:
         y = yield_stress[start:stop]
         b = bypass[start:stop]
@@ -803,6 +948,8 @@ def valve_rows(
     row_stop,
     start,
     stop,
+    flow_index,
+    bypass_diameter,
 ):
     """Kernel (compiled by numba with ``error_model="numpy"``, ``nogil``): :func:`valve_row` over
     rows ``row_start:row_stop`` of ``out`` (R, n), columns ``start:stop``.
@@ -829,18 +976,34 @@ def valve_rows(
             bypass[min(r, bypass.shape[0] - 1)],
             start,
             stop,
+            flow_index,
+            bypass_diameter,
         )
     return speed
 
 
-def valve_points(stroke_velocity, yield_stress, constants, scale, flow, out, bypass):
+def valve_points(
+    stroke_velocity, yield_stress, constants, scale, flow, out, bypass, flow_index, bypass_diameter
+):
     """Kernel: :func:`valve_row` over one 1-D row (the small calls: fewer arguments to type and no
     reshaping). ``yield_stress`` has 1 or n entries, ``constants`` is one row. Returns the largest
     |s_dot| [m/s]."""
     n = stroke_velocity.size
     speed = largest_magnitude(stroke_velocity, 0, n)
     k = valve_constants_from_array(constants)
-    valve_row(stroke_velocity, yield_stress, k, scale, flow, out, bypass, 0, n)
+    valve_row(
+        stroke_velocity,
+        yield_stress,
+        k,
+        scale,
+        flow,
+        out,
+        bypass,
+        0,
+        n,
+        flow_index,
+        bypass_diameter,
+    )
     return speed
 
 
@@ -896,6 +1059,9 @@ class _Valve:
         # a field from the geometry (circuit, fem) is evaluated on the design itself
         self.design = None if hasattr(design.field, "evaluate_float") else self.ref
         self.constants = {m: valve_constants(design, m) for m in LOSS_MODELS}
+        #: (Herschel-Bulkley flow index n [-], the bypass's mean diameter D_b [m]) for the
+        #: kernel; n = 1 is the paper's Bingham fluid (:func:`valve_point`)
+        self.rheology = (float(design.fluid.flow_index), float(design.geometry.bypass_diameter))
         self.arrays = {m: np.array(k, dtype=float) for m, k in self.constants.items()}
         #: Hook for a plastic viscosity that varies with the field: a function of the current
         #: I [A] (float or ndarray) giving mu [Pa s] of the same shape, or None for the fluid's
@@ -1031,10 +1197,11 @@ def _outputs(out, shape, flow, inputs):
     return given if flow else (given[0], None)
 
 
-def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
+def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass, rheology):
     """The compiled kernel over ``shape`` into ``out`` (and ``bypass`` if ``flow`` is
     :data:`BOTH_FLOWS`), split over the free cores for large calls; ``tau_row`` is ``tau`` as a
-    1-entry array if it has one entry, else None; ``constants`` (13,) or (R, 13). Returns
+    1-entry array if it has one entry, else None; ``constants`` (13,) or (R, 13); ``rheology``
+    (flow index n [-], bypass mean diameter D_b [m]) (:attr:`_Valve.rheology`). Returns
     max |s_dot|."""
     n = shape[-1] if shape else 1
     if len(shape) == 1 and v.ndim == 1 and tau_row is not None and constants.ndim == 1:
@@ -1049,6 +1216,7 @@ def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
                 flow,
                 out,
                 _NO_BYPASS_1D if bypass is None else bypass,
+                *rheology,
             )
     rows = math.prod(shape[:-1]) if shape else 1
     vr = _rows(v, shape, full_rows=True)
@@ -1059,7 +1227,7 @@ def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
     kernel = _kernels(valve_rows)
     threads = free_cores() if out.size >= PARALLEL_MIN_POINTS else 1
     if threads == 1:
-        return kernel(vr, tr, kr, scale, flow, out, bypass, 0, rows, 0, n)
+        return kernel(vr, tr, kr, scale, flow, out, bypass, 0, rows, 0, n, *rheology)
     if n >= rows:  # split the columns, else the rows
         parts = [(0, rows, n * p // threads, n * (p + 1) // threads) for p in range(threads)]
     else:
@@ -1067,7 +1235,7 @@ def _run_kernel(v, tau, tau_row, constants, scale, flow, shape, out, bypass):
     tops = [0.0] * threads
 
     def run(p):
-        tops[p] = kernel(vr, tr, kr, scale, flow, out, bypass, *parts[p])
+        tops[p] = kernel(vr, tr, kr, scale, flow, out, bypass, *parts[p], *rheology)
 
     workers = [threading.Thread(target=run, args=(p,)) for p in range(1, threads)]
     for w in workers:
@@ -1090,7 +1258,8 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
     valve = _valve(design)
     k = valve.constants.get(losses) or valve.constants[loss_model(losses)]
     hook = valve.viscosity_at_current
-    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS and out is None:
+    hb = valve.rheology[0] != 1.0  # Herschel-Bulkley: the compiled kernel only
+    if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS and out is None and not hb:
         v, i = float(stroke_velocity), float(current)
         if not (math.isfinite(v) and math.isfinite(i)):
             finite_array(v, "stroke_velocity")
@@ -1139,11 +1308,24 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         # per point, which the numpy path below takes
         i_rows = _rows(i, shape, full_rows=False)
         constants = valve.constants_rows(losses, i_rows[:, 0]) if i_rows.shape[1] == 1 else None
-    if constants is not None and _use_kernel(size):
+    if constants is None and hb:  # per-point constants: each point a row of its own
+        vb, ib = np.broadcast_arrays(finite_array(v, "stroke_velocity"), i)
+        got = _evaluate(design, vb.reshape(-1, 1), ib.reshape(-1, 1), losses, output)
+        value = (got.orifice if flow else got).reshape(shape)
+        if out is None:
+            return FlowSplit(value, velocity=vb.copy(), diameter=k.D1) if flow else value
+        result, bypass = _outputs(out, shape, flow, (v, tau))
+        np.copyto(result, value)
+        if bypass is not None:
+            np.copyto(bypass, got.bypass.reshape(shape))
+        return out
+    if constants is not None and (hb or _use_kernel(size)):
         scale = damping_force_eq3(k.D1, 1.0) if output == FORCE else 1.0
         result, bypass = _outputs(out, shape, flow, (v, tau))
         mode = NO_FLOW if not flow else ORIFICE_FLOW if bypass is None else BOTH_FLOWS
-        speed = _run_kernel(v, tau, tau_row, constants, scale, mode, shape, result, bypass)
+        speed = _run_kernel(
+            v, tau, tau_row, constants, scale, mode, shape, result, bypass, valve.rheology
+        )
         if not math.isfinite(speed):
             finite_array(stroke_velocity, "stroke_velocity")  # raises the InputError
     else:
@@ -1318,7 +1500,9 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
     """Split of the compression damping force, Eq 16-18: F_d,c = F_hyd + F_MR [N].
 
     F_hyd = (pi/4) D_1^2 (dP_major + dP_minor) (Eq 17, dP_minor = 0 for ``losses="major"``) and
-    F_MR = (pi/4) D_1^2 dP_y (Eq 18, Eq 13 with Yang's c of Eq 14). Compression only.
+    F_MR = (pi/4) D_1^2 dP_y (Eq 18, Eq 13 with Yang's c of Eq 14). Compression only. A
+    Herschel-Bulkley fluid (``[fluid] flow_index`` != 1) takes C_1 and Yang's c at its apparent
+    viscosity, as :func:`valve_point_herschel_bulkley` does.
 
     Returns
     -------
@@ -1346,10 +1530,14 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
         )
     tau = design.yield_stress_at_current(i)
     q = flow_rate_eq5(k.D1, v)
+    mu, c1 = k.mu, k.C1
+    if design.fluid.flow_index != 1.0:  # Herschel-Bulkley: C1 and Yang's c at mu_eff
+        mu = herschel_bulkley_viscosity(k.mu, q, k.D_o, k.t_o, design.fluid.flow_index)
+        c1 = k.C1 * (mu / k.mu)
     with np.errstate(invalid="ignore", divide="ignore"):
-        c = np.where(q > 0, yang_c_eq14(k.mu, q, k.D_o, k.t_o, tau), YIELD_COEFFICIENT)
+        c = np.where(q > 0, yang_c_eq14(mu, q, k.D_o, k.t_o, tau), YIELD_COEFFICIENT)
     dp_y = yield_pressure_drop_eq13(c, tau, k.tau0, k.t_o, k.sum_Lp, k.L, np.sign(v))
-    f_hyd = damping_force_eq3(k.D1, k.C1 * q + k.C2 * q * q)
+    f_hyd = damping_force_eq3(k.D1, c1 * q + k.C2 * q * q)
     f_mr = damping_force_eq3(k.D1, dp_y)
     return {"hydraulic": _out(f_hyd), "mr": _out(f_mr), "total": _out(f_hyd + f_mr)}
 

@@ -15,8 +15,8 @@ Valves (``valve=``):
   yield stress in the poles may be given per current (``yield_stress``, the fitted ``tau_y``), and
   its viscous term may follow a Herschel-Bulkley law (``flow_index`` n != 1): the plastic viscosity
   becomes mu_eff = mu (gamma_w / 1000 s^-1)^(n - 1) at the nominal wall shear rate
-  gamma_w = 6 |Q| / (pi D_o t_o^2) of slit flow; mu is then the viscosity at 1000 s^-1 [Pa s]. Not in the
-  paper.
+  gamma_w = 6 |Q| / (pi D_o t_o^2) of slit flow (:func:`mrshock.hydraulics.herschel_bulkley_viscosity`);
+  mu is then the viscosity at 1000 s^-1 [Pa s]. Not in the paper.
 
 Chamber compliance (``stiffness=``, the fitted ``k_h``; not in the paper, an option for either
 valve): the pressure P = P1 - P2 across the piston is a state of the compressible fluid in the
@@ -59,7 +59,7 @@ import numpy as np
 
 from .._jit import compile_kernel, jitable
 from ..errors import InputError
-from ..hydraulics import flow_rate_eq5, valve_coefficients
+from ..hydraulics import flow_rate_eq5, herschel_bulkley_viscosity, valve_coefficients
 from ..results import Result, quantity
 from ..valve import (
     compression_pressure_drop_eq15,
@@ -72,8 +72,6 @@ from ..valve import (
 VALVES = ("paper", "symmetric")
 #: Baseline models fitted beside every damper fit.
 BASELINES = ("bingham", "bouc_wen", "spencer")
-#: Reference shear rate of the Herschel-Bulkley consistency [1/s] (near the orifice's at 0.1 m/s).
-SHEAR_RATE_REFERENCE = 1000.0
 
 
 def _valve(valve: str) -> str:
@@ -133,8 +131,7 @@ def symmetric_pressure_drop(
     q = np.abs(flow_rate_eq5(g.strut_inner_diameter, v))
     mu_eff = mu
     if flow_index != 1.0:
-        shear = 6.0 * q / (math.pi * g.orifice_diameter * g.orifice_gap**2)
-        mu_eff = mu * np.maximum(shear / SHEAR_RATE_REFERENCE, 1e-12) ** (flow_index - 1.0)
+        mu_eff = herschel_bulkley_viscosity(mu, q, g.orifice_diameter, g.orifice_gap, flow_index)
     c = yang_c_eq14(mu_eff, q, g.orifice_diameter, g.orifice_gap, tau)
     dp = compression_pressure_drop_eq15(
         c1_per_mu * mu_eff,

@@ -74,6 +74,14 @@ def kernel_parameters(design, rig: Rig, losses="total"):
             "a design with one plastic viscosity for the drop simulator (its kernel holds one mu); "
             "leave the curve out, with fluid.plastic_viscosity at the drop's current",
         )
+    if losses != "none" and design.fluid.flow_index != 1.0:
+        raise InputError(
+            "fluid.flow_index",
+            design.fluid.flow_index,
+            "1 (a Bingham fluid) for the drop simulator (its kernel holds the paper's valve, "
+            "valve_point); the Herschel-Bulkley valve is for pressure_drop, flow_split and "
+            "damping_force",
+        )
     tau, cur0, cur_step = tau_table(design)
     prm = np.zeros(1, dy.PARAM_DTYPE)[0]  # a record viewing its one-row array
     prm["sprung_mass"] = rig.sprung_mass
