@@ -351,6 +351,20 @@ def test_continuous_at_the_orifice_block_up(d, n, current):
     assert dp_open == pytest.approx(dp_shut, rel=1e-6)
 
 
+@pytest.mark.parametrize("n", [0.4, 1.3])
+def test_the_checks_block_up_speed_is_where_the_orifice_opens(kang, n):
+    """checks.block_up_velocity (used by ``check`` and the explorer) with the HB bypass: the
+    speed where the valve's orifice flow turns from 0 to open."""
+    from mrshock.checks import block_up_velocity
+
+    d = _hb(kang, n)
+    speed = block_up_velocity(d, 1.5)
+    assert speed < 0.0
+    assert mrshock.flow_split(d, speed * (1 + 1e-9), 1.5).orifice < 0.0  # faster: open
+    assert mrshock.flow_split(d, speed * (1 - 1e-9), 1.5).orifice == 0.0  # slower: blocked
+    assert speed != pytest.approx(block_up_velocity(kang, 1.5), rel=1e-3)  # not Bingham's
+
+
 # ---------------------------------------------------------------------------------------------
 # Input: the fluid field, and the drop simulator's refusal
 

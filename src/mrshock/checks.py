@@ -23,7 +23,7 @@ from .hydraulics import (
     valve_coefficients,
 )
 from .inputs import finite_array
-from .valve import bypass_yield_drop, orifice_yield_drop
+from .valve import bypass_yield_drop, herschel_bulkley_path_drop, orifice_yield_drop
 
 SEVERITIES = ("ok", "info", "warning", "error")
 
@@ -46,7 +46,10 @@ def block_up_velocity(design, current) -> float:
     Below it in magnitude the orifice is blocked by the yield stress (§2.4): the bypass alone
     carries the flow with a drop smaller than the orifice's yield term. Solves
     C_5 Q^2 - C_4 Q - D = 0 for Q < 0 (the boundary of Eq 24's a_2 >= 0 case, D the orifice-minus-
-    bypass yield drop). Returns 0.0 where the orifice never blocks (D <= 0).
+    bypass yield drop). Returns 0.0 where the orifice never blocks (D <= 0). For a
+    Herschel-Bulkley fluid (``[fluid] flow_index`` != 1) the bypass's major loss takes its
+    apparent viscosity (:func:`~mrshock.valve.herschel_bulkley_path_drop`), and the same boundary
+    is found by brentq.
     """
     g, f = design.geometry, design.fluid
     c = valve_coefficients(design)
@@ -58,6 +61,18 @@ def block_up_velocity(design, current) -> float:
         return 0.0
     c4, c5 = c["C4"], c["C5"]
     q = -d / c4 if c5 == 0.0 else (c4 - math.sqrt(c4 * c4 + 4.0 * c5 * d)) / (2.0 * c5)
+    n = f.flow_index
+    if n != 1.0:  # the bypass alone drops D at |Q|: increasing in |Q|, 0 at no flow
+        from scipy.optimize import brentq
+
+        def excess(flow):
+            mu, d_b, t_b = f.plastic_viscosity, g.bypass_diameter, g.bypass_gap
+            return herschel_bulkley_path_drop(c4, c5, flow, 0.0, mu, d_b, t_b, n)[0] - d
+
+        top = -q
+        while excess(top) < 0.0:
+            top *= 2.0
+        q = -brentq(excess, 0.0, top, xtol=1e-300, rtol=1e-14)
     return q / g.piston_area
 
 
