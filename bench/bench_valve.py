@@ -19,6 +19,8 @@ Measured in one run, best and median of several, each against baselines measured
 4. A scalar and a 10-point call against the plain-Python float evaluation of one point (tau_y by
    float arithmetic and ``valve_point``, constants ready). Aims: <= 5 us, <= 3x.
 5. Accuracy: the kernel against the per-point loop (rtol 1e-12) and against the old kernel.
+6. A Herschel-Bulkley fluid (``[fluid] flow_index`` = 0.6, its own kernel loop) against n = 1 on
+   the same 10^5 x 4 points (n = 1, the default, runs the kernel of items 1-5).
 
 Single-thread times are the CPU time of the calling thread (steady on a shared machine); the
 thread comparison is wall time. The machine's load is printed before and after: run it when
@@ -51,6 +53,7 @@ from _valve_frozen import compile_frozen_kernel, valve_point_frozen
 N_VELOCITIES = 1_000_000
 CURRENTS = np.array([0.0, 0.5, 1.0, 1.5])
 LOOP_POINTS = 20_000
+HB_VELOCITIES = 100_000
 REPEATS = 7
 
 
@@ -177,6 +180,19 @@ def main():
     print(
         f"  flow_split's Q_b on first access (Q - Q_o, Eq 5): {n_evals / t_bypass[0]:.3e}/s "
         f"(8 B/eval, as the pair of arrays had it)"
+    )
+
+    # a Herschel-Bulkley fluid (issue 13 item 5): an iteration per rebound point, against n = 1
+    hb = design.updated({"fluid.flow_index": 0.6})
+    v_hb = v[:: N_VELOCITIES // HB_VELOCITIES]
+    mrshock.pressure_drop(hb, v_hb[:10], grid_i)  # compile
+    t_hb = one_thread(lambda: timings(lambda: mrshock.pressure_drop(hb, v_hb, grid_i), 3))
+    t_one = one_thread(lambda: timings(lambda: mrshock.pressure_drop(design, v_hb, grid_i), 3))
+    n_hb = v_hb.size * CURRENTS.size
+    print(
+        f"  pressure_drop, Herschel-Bulkley n = 0.6, {v_hb.size:.0e} x {CURRENTS.size}: "
+        f"{n_hb / t_hb[0]:.3e}/s, {t_hb[0] / t_one[0]:.0f}x the time of n = 1 "
+        f"({n_hb / t_one[0]:.3e}/s); {n_hb / t_hb[0] / rate_loop['total']:.0f}x the Bingham loop"
     )
 
     fresh = timings(lambda: np.empty((CURRENTS.size, v.size)).fill(1.0))

@@ -875,9 +875,7 @@ def largest_magnitude(values, start, stop):
 
 
 @jitable
-def valve_row(
-    velocity, yield_stress, k, scale, flow, out, bypass, start, stop, flow_index, bypass_diameter
-):
+def valve_row(velocity, yield_stress, k, scale, flow, out, bypass, start, stop):
     """At ``velocity[start:stop]`` by :func:`valve_point`, into ``out``: ``scale`` times P1 - P2
     (``flow`` = :data:`NO_FLOW`), Q_o (:data:`ORIFICE_FLOW`), or Q_o and Q_b = Q - Q_o (Eq 5) into
     ``bypass`` as well (:data:`BOTH_FLOWS`).
@@ -887,26 +885,11 @@ def valve_row(
     as :func:`damping_force_eq3` does. The loops run over slices from index 0, so that numba knows
     every index is non-negative: from ``start`` it would wrap negative indices, and the vectorised
     loop would gather its loads and scatter its stores (half the speed).
-
-    ``flow_index`` n != 1: a Herschel-Bulkley fluid, by :func:`valve_point_herschel_bulkley`
-    (an iteration per point in rebound, one loop that does not vectorise), with the bypass's mean
-    diameter ``bypass_diameter`` [m].
     """
     tau = yield_stress[0]
     per_point = yield_stress.size > 1
     v = velocity[start:stop]
     o = out[start:stop]
-    if flow_index != 1.0:
-        for j in range(v.size):
-            y = yield_stress[start + j] if per_point else tau
-            dp, qo = valve_point_herschel_bulkley(v[j], y, k, flow_index, bypass_diameter)
-            if flow == NO_FLOW:
-                o[j] = scale * dp
-            else:
-                o[j] = qo
-            if flow == BOTH_FLOWS:
-                bypass[start + j] = flow_rate_eq5(k.D1, v[j]) - qo
-        return
     if flow == BOTH_FLOWS and per_point:
         y = yield_stress[start:stop]
         b = bypass[start:stop]
@@ -936,6 +919,24 @@ def valve_row(
             o[j] = scale * valve_point(v[j], tau, k)[0]
 
 
+@jitable
+def valve_row_herschel_bulkley(
+    velocity, yield_stress, k, scale, flow, out, bypass, start, stop, flow_index, bypass_diameter
+):
+    """:func:`valve_row` for a Herschel-Bulkley fluid of flow index n != 1, by
+    :func:`valve_point_herschel_bulkley` (an iteration per point in rebound: one loop, which does
+    not vectorise), with the bypass's mean diameter ``bypass_diameter`` [m]. A function apart, so
+    that the n = 1 loops of :func:`valve_row` compile as they did (in one function with this loop
+    they ran a third slower)."""
+    per_point = yield_stress.size > 1
+    for j in range(start, stop):
+        y = yield_stress[j] if per_point else yield_stress[0]
+        dp, qo = valve_point_herschel_bulkley(velocity[j], y, k, flow_index, bypass_diameter)
+        out[j] = scale * dp if flow == NO_FLOW else qo
+        if flow == BOTH_FLOWS:
+            bypass[j] = flow_rate_eq5(k.D1, velocity[j]) - qo
+
+
 def valve_rows(
     stroke_velocity,
     yield_stress,
@@ -957,8 +958,10 @@ def valve_rows(
     ``stroke_velocity`` is (1 or R, n), ``yield_stress`` (1 or R, 1 or n); ``constants`` (1 or R,
     13) the :class:`~mrshock.hydraulics.ValveConstants` of each row as an array (one row for the
     whole call, or one per row where they vary with the current); ``flow`` as for
-    :func:`valve_row`; ``bypass`` (R, n) if ``flow`` is :data:`BOTH_FLOWS`, else unused. Returns
-    the largest |s_dot| [m/s] (inf or NaN if a velocity is not finite).
+    :func:`valve_row`; ``bypass`` (R, n) if ``flow`` is :data:`BOTH_FLOWS`, else unused;
+    ``flow_index`` n != 1 (with ``bypass_diameter`` D_b [m]): a Herschel-Bulkley fluid, by
+    :func:`valve_row_herschel_bulkley`. Returns the largest |s_dot| [m/s] (inf or NaN if a
+    velocity is not finite).
     """
     speed = 0.0
     for r in range(row_start, row_stop):
@@ -966,19 +969,15 @@ def valve_rows(
         if r == row_start or stroke_velocity.shape[0] > 1:
             top = largest_magnitude(velocity, start, stop)
             speed = top if not top <= speed else speed
-        valve_row(
-            velocity,
-            yield_stress[min(r, yield_stress.shape[0] - 1)],
-            valve_constants_from_array(constants[min(r, constants.shape[0] - 1)]),
-            scale,
-            flow,
-            out[r],
-            bypass[min(r, bypass.shape[0] - 1)],
-            start,
-            stop,
-            flow_index,
-            bypass_diameter,
-        )
+        tau = yield_stress[min(r, yield_stress.shape[0] - 1)]
+        k = valve_constants_from_array(constants[min(r, constants.shape[0] - 1)])
+        b = bypass[min(r, bypass.shape[0] - 1)]
+        if flow_index == 1.0:
+            valve_row(velocity, tau, k, scale, flow, out[r], b, start, stop)
+        else:
+            valve_row_herschel_bulkley(
+                velocity, tau, k, scale, flow, out[r], b, start, stop, flow_index, bypass_diameter
+            )
     return speed
 
 
@@ -991,19 +990,22 @@ def valve_points(
     n = stroke_velocity.size
     speed = largest_magnitude(stroke_velocity, 0, n)
     k = valve_constants_from_array(constants)
-    valve_row(
-        stroke_velocity,
-        yield_stress,
-        k,
-        scale,
-        flow,
-        out,
-        bypass,
-        0,
-        n,
-        flow_index,
-        bypass_diameter,
-    )
+    if flow_index == 1.0:
+        valve_row(stroke_velocity, yield_stress, k, scale, flow, out, bypass, 0, n)
+    else:
+        valve_row_herschel_bulkley(
+            stroke_velocity,
+            yield_stress,
+            k,
+            scale,
+            flow,
+            out,
+            bypass,
+            0,
+            n,
+            flow_index,
+            bypass_diameter,
+        )
     return speed
 
 
