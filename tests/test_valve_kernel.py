@@ -352,3 +352,20 @@ def test_reynolds_check_takes_the_viscosity_of_the_current(kang):
     for v, i in ((speed, 1.5), (np.array([0.0, speed]), np.array([0.0, 1.5]))):
         with pytest.warns(mrshock.errors.ModelRangeWarning, match="Reynolds"):
             mrshock.pressure_drop(d, v, i)
+
+
+def test_kernel_cache_folder_does_not_depend_on_what_was_imported_before():
+    """The folder's hash covers every marked module of the package, read from its files: a
+    kernel compiled before the drop simulator is imported gets the folder of one compiled
+    after it (the set of imported modules once decided it)."""
+    import subprocess
+    import sys
+
+    code = (
+        "from mrshock import _jit, valve\n"
+        "a = _jit._cache_dir(valve.valve_points)\n"
+        "import mrshock.droptest.dynamics, mrshock.analysis.damper, mrshock.magnetics.circuit\n"
+        "_jit._package_digest.cache_clear()\n"
+        "assert _jit._cache_dir(valve.valve_points) == a, a\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

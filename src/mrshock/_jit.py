@@ -101,11 +101,26 @@ def sqrt(x):
     return np.sqrt(x)
 
 
-def _cache_dir(kernel) -> Path:
-    modules = {inspect.getsourcefile(f) for f in _JITABLE} | {inspect.getsourcefile(kernel)}
+@functools.cache
+def _package_digest() -> bytes:
+    """sha256 of the source of every mrshock module that marks functions :func:`jitable`, found
+    by reading the package's files (not from the modules imported so far, which would give a
+    kernel compiled before, say, the drop simulator's import another folder than one after)."""
+    root = Path(__file__).resolve().parent
     digest = hashlib.sha256()
-    for path in sorted(p for p in modules if p):
-        digest.update(Path(path).read_bytes())
+    for path in sorted(root.rglob("*.py")):
+        text = path.read_bytes()
+        if b"@jitable" in text:
+            digest.update(path.relative_to(root).as_posix().encode() + b"\0" + text)
+    return digest.digest()
+
+
+def _cache_dir(kernel) -> Path:
+    """The kernel's cache folder, named by a hash of the marked modules' sources and its own."""
+    digest = hashlib.sha256(_package_digest())
+    source = inspect.getsourcefile(kernel)
+    if source:
+        digest.update(Path(source).read_bytes())
     from ._files import cache_dir
 
     return (
