@@ -365,6 +365,20 @@ def test_the_checks_block_up_speed_is_where_the_orifice_opens(kang, n):
     assert speed != pytest.approx(block_up_velocity(kang, 1.5), rel=1e-3)  # not Bingham's
 
 
+def test_the_laminar_check_takes_the_apparent_viscosity(kang):
+    """A shear-thinning fluid is thinner at the orifice's shear rate: a speed laminar for the
+    Bingham fluid (Re < 2000 at mu) is turbulent at mu_eff, and the call says so."""
+    import warnings
+
+    d = _hb(kang, 0.5)
+    speed = 0.6 * valve._valve(kang).laminar_speed
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", mrshock.errors.ModelRangeWarning)
+        mrshock.pressure_drop(kang, np.array([speed]), 0.0)
+    with pytest.warns(mrshock.errors.ModelRangeWarning, match="Reynolds"):
+        mrshock.pressure_drop(d, np.array([speed]), 0.0)
+
+
 # ---------------------------------------------------------------------------------------------
 # Input: the fluid field, and the drop simulator's refusal
 

@@ -1077,6 +1077,7 @@ class _Valve:
         self.tau_base = curve.evaluate_float(float(curve.x_range[0]), "field at the poles")
         g, f = design.geometry, design.fluid
         self.reynolds = (g.strut_inner_diameter, f.density, f.plastic_viscosity, g.orifice_diameter)
+        self.orifice_gap = g.orifice_gap
         # the orifice Reynolds number is proportional to the speed: below this speed it is laminar
         # whatever the rounding (warn_if_turbulent decides above it)
         re_per_speed = abs(
@@ -1126,12 +1127,16 @@ class _Valve:
         """ModelRangeWarning if the orifice Reynolds number at stroke speed |s_dot| [m/s] (all
         flow through the orifice, Eq 5, 6) exceeds the laminar limit; at plastic viscosity
         ``viscosity`` [Pa s] if given (the smallest of the call's, with a viscosity hook), else
-        the fluid's."""
+        the fluid's; for a Herschel-Bulkley fluid its apparent viscosity at that flow."""
         d1, rho, mu, d_o = self.reynolds
-        if viscosity is None and not speed > self.laminar_speed:
+        n, _ = self.rheology
+        if viscosity is None and n == 1.0 and not speed > self.laminar_speed:
             return
         mu = mu if viscosity is None else viscosity
-        re = abs(reynolds_number_eq6(rho, mu, flow_rate_eq5(d1, speed), d_o))
+        q = flow_rate_eq5(d1, speed)
+        if n != 1.0:
+            mu = herschel_bulkley_viscosity(mu, q, d_o, self.orifice_gap, n)
+        re = abs(reynolds_number_eq6(rho, mu, q, d_o))
         if re > LAMINAR_REYNOLDS_LIMIT:
             warnings.warn(
                 f"orifice Reynolds number {re:.0f} exceeds the laminar limit "
