@@ -36,6 +36,7 @@ import os
 import sys
 import time
 import tracemalloc
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -44,6 +45,7 @@ import mrshock
 from _common import timings as _timings
 from mrshock import valve
 from mrshock._jit import free_cores
+from mrshock.errors import ModelRangeWarning
 from mrshock.hydraulics import valve_constants
 from mrshock.valve import FlowSplit
 
@@ -185,8 +187,10 @@ def main():
     # a Herschel-Bulkley fluid (issue 13 item 5): an iteration per rebound point, against n = 1
     hb = design.updated({"fluid.flow_index": 0.6})
     v_hb = v[:: N_VELOCITIES // HB_VELOCITIES]
-    mrshock.pressure_drop(hb, v_hb[:10], grid_i)  # compile
-    t_hb = one_thread(lambda: timings(lambda: mrshock.pressure_drop(hb, v_hb, grid_i), 3))
+    with warnings.catch_warnings():  # shear-thinning: turbulent above 2 m/s (warned, as it should)
+        warnings.simplefilter("ignore", ModelRangeWarning)
+        mrshock.pressure_drop(hb, v_hb[:10], grid_i)  # compile
+        t_hb = one_thread(lambda: timings(lambda: mrshock.pressure_drop(hb, v_hb, grid_i), 3))
     t_one = one_thread(lambda: timings(lambda: mrshock.pressure_drop(design, v_hb, grid_i), 3))
     n_hb = v_hb.size * CURRENTS.size
     print(
