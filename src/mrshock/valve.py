@@ -14,6 +14,11 @@ the compiled kernel pays, and the rest by the kernel, on the free cores for larg
 the same numbers. The kernel takes its constants as one row per row of currents, so that constants
 which vary with the current (a field-dependent viscosity, :attr:`_Valve.viscosity_at_current`)
 cost nothing per point.
+
+Not in the paper: a Herschel-Bulkley fluid (``[fluid] flow_index`` n != 1) is evaluated by
+:func:`valve_point_herschel_bulkley`, in the compiled kernel only (a loop of its own,
+:func:`valve_row_herschel_bulkley`); n = 1 runs :func:`valve_point` as before. :func:`flow_split`
+returns a :class:`FlowSplit`, which gives Q_b from Q_o on access.
 """
 
 from __future__ import annotations
