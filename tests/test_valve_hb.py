@@ -379,6 +379,22 @@ def test_the_laminar_check_takes_the_apparent_viscosity(kang):
         mrshock.pressure_drop(d, np.array([speed]), 0.0)
 
 
+def test_reynolds_number_and_check_take_the_apparent_viscosity(kang):
+    from mrshock.checks import check_design
+    from mrshock.hydraulics import herschel_bulkley_viscosity, reynolds_number
+
+    d = _hb(kang, 0.5)
+    g = kang.geometry
+    v = np.array([0.1, 1.0, 2.5])
+    mu_eff = herschel_bulkley_viscosity(
+        0.29, flow_rate_eq5(g.strut_inner_diameter, v), g.orifice_diameter, g.orifice_gap, 0.5
+    )
+    np.testing.assert_allclose(reynolds_number(d, v), reynolds_number(kang, v) * 0.29 / mu_eff)
+    laminar = {f.code: f for f in check_design(kang)}["laminar"]
+    turbulent = {f.code: f for f in check_design(d)}["laminar"]
+    assert laminar.severity == "ok" and turbulent.severity != "ok", turbulent
+
+
 # ---------------------------------------------------------------------------------------------
 # Input: the fluid field, and the drop simulator's refusal
 

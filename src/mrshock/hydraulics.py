@@ -605,18 +605,17 @@ def valve_constants_rows(design, losses, viscosity) -> np.ndarray:
 
 
 def reynolds_number(design, stroke_velocity):
-    """|Re| of the orifice at stroke velocity s_dot [m/s] with all flow through it (Eq 5, 6)."""
+    """|Re| of the orifice at stroke velocity s_dot [m/s] with all flow through it (Eq 5, 6); for
+    a Herschel-Bulkley fluid (``[fluid] flow_index`` != 1) at its apparent viscosity at that flow
+    (:func:`herschel_bulkley_viscosity`)."""
     design = as_design(design)
     v = stroke_velocity_array(stroke_velocity)
-    q = flow_rate_eq5(design.geometry.strut_inner_diameter, v)
-    re = np.abs(
-        reynolds_number_eq6(
-            design.fluid.density,
-            design.fluid.plastic_viscosity,
-            q,
-            design.geometry.orifice_diameter,
-        )
-    )
+    g, f = design.geometry, design.fluid
+    q = flow_rate_eq5(g.strut_inner_diameter, v)
+    mu = f.plastic_viscosity
+    if f.flow_index != 1.0:
+        mu = herschel_bulkley_viscosity(mu, q, g.orifice_diameter, g.orifice_gap, f.flow_index)
+    re = np.abs(reynolds_number_eq6(f.density, mu, q, g.orifice_diameter))
     return float(re) if re.ndim == 0 else re
 
 
