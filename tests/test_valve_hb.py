@@ -413,3 +413,12 @@ def test_flow_index_is_read_and_validated_from_the_design_file(kang, tmp_path):
 def test_the_drop_simulator_refuses_a_herschel_bulkley_fluid_by_name(kang):
     with pytest.raises(InputError, match="fluid.flow_index"):
         mrshock.simulate_drop(_hb(kang, 0.7), "kang2021", impact_energy=1538.0, current=1.0)
+
+
+def test_bad_points_are_named_on_the_herschel_bulkley_path(kang):
+    d = _hb(kang, 0.6)
+    for v in ([0.5, math.nan], math.inf, [-2e3]):
+        with pytest.raises(InputError, match="stroke_velocity"):
+            mrshock.pressure_drop(d, v, 0.5)
+    with pytest.raises(mrshock.errors.RangeError, match="current"):
+        mrshock.flow_split(d, 1.0, 1.6)
