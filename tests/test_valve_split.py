@@ -71,6 +71,21 @@ def test_new_output_takes_q_o_and_a_copy_of_the_velocities_only(kang):
     assert peak <= arrays + 4096, peak  # a few small objects beside the two arrays
 
 
+def test_without_a_current_axis_the_output_is_the_pair_of_arrays(kang):
+    """One velocity per evaluation: a copy of the velocities would cost what Q_b costs, so Q_b
+    comes at once, 16 B per evaluation as the pair of arrays took (not 8 + 8 + 8 on access)."""
+    v = np.random.default_rng(9).uniform(-2.0, 2.5, 200_000)
+    mrshock.flow_split(kang, v, 0.5)
+    tracemalloc.start()
+    qo, qb = mrshock.flow_split(kang, v, 0.5)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak <= 16 * v.size + 4096, peak
+    pair = (np.empty(v.size), np.empty(v.size))
+    mrshock.flow_split(kang, v, 0.5, out=pair)
+    assert np.array_equal(qo, pair[0]) and np.array_equal(qb, pair[1])
+
+
 def _exact_bypass(k, q, d):
     """Q_b = Q - Q_o [m^3/s] of Eq 19 = Eq 21 solved to 60 digits from the same float inputs."""
     getcontext().prec = 60

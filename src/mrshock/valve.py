@@ -1362,8 +1362,11 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
         return out
     if flow:
         # Q_b is Q - Q_o of the velocities as given: kept (copied if they are the caller's array,
-        # which may change before Q_b is asked for)
+        # which may change before Q_b is asked for); where a copy would cost as much as Q_b
+        # itself (no current axis to broadcast over), Q_b now
         caller = isinstance(stroke_velocity, np.ndarray) and np.may_share_memory(v, stroke_velocity)
+        if caller and v.size >= size:
+            return FlowSplit(_out(result), _out(flow_rate_eq5(k.D1, v) - result))
         return FlowSplit(_out(result), velocity=v.copy() if caller else v, diameter=k.D1)
     return _out(result)
 
@@ -1424,7 +1427,8 @@ def flow_split(design, stroke_velocity, current=0.0, losses: str = "total", out=
         The pair (Q_o, Q_b) [m^3/s] (``q_o, q_b = flow_split(...)``), with Q_o computed and Q_b
         given on access by continuity, Q_b = Q - Q_o (Eq 5): the same numbers, to the bit, as
         computing both (:class:`FlowSplit`). New output takes 8 bytes per evaluation (a velocity
-        and a current) and a copy of the velocities; Q_b 8 more when asked for.
+        and a current) and a copy of the velocities; Q_b 8 more when asked for. (Where there are
+        as many velocities as evaluations, Q_b is computed at once instead of the copy: 16 bytes.)
         ``out``, if given, is a pair of arrays (Q_o, Q_b) that receives both, and is returned:
         nothing is allocated.
     """
