@@ -19,6 +19,8 @@ Measured in one run, best and median of several, each against baselines measured
 4. A scalar and a 10-point call against the plain-Python float evaluation of one point (tau_y by
    float arithmetic and ``valve_point``, constants ready). Aims: <= 5 us, <= 3x.
 5. Accuracy: the kernel against the per-point loop (rtol 1e-12) and against the old kernel.
+6. A Herschel-Bulkley fluid (``[fluid] flow_index`` = 0.6, its own kernel loop) against n = 1 on
+   the same 10^5 x 4 points (n = 1, the default, runs the kernel of items 1-5).
 
 Single-thread times are the CPU time of the calling thread (steady on a shared machine); the
 thread comparison is wall time. The machine's load is printed before and after: run it when
@@ -34,6 +36,7 @@ import os
 import sys
 import time
 import tracemalloc
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -42,7 +45,9 @@ import mrshock
 from _common import timings as _timings
 from mrshock import valve
 from mrshock._jit import free_cores
+from mrshock.errors import ModelRangeWarning
 from mrshock.hydraulics import valve_constants
+from mrshock.valve import FlowSplit
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 from _valve_frozen import compile_frozen_kernel, valve_point_frozen
@@ -50,6 +55,7 @@ from _valve_frozen import compile_frozen_kernel, valve_point_frozen
 N_VELOCITIES = 1_000_000
 CURRENTS = np.array([0.0, 0.5, 1.0, 1.5])
 LOOP_POINTS = 20_000
+HB_VELOCITIES = 100_000
 REPEATS = 7
 
 
@@ -135,11 +141,20 @@ def main():
             old_best = one_thread(
                 lambda losses=losses, flow=flow: timings(lambda: old(losses, flow))
             )
-            for into in ("new", "out="):
+            for into in ("new", "out=", "both") if flow else ("new", "out="):
+                # "both": Q_o and Q_b into two new arrays, as flow_split returned them before
+                # FlowSplit (which gives Q_b on access)
                 out = (ready if flow else ready[0]) if into == "out=" else None
+                if into == "both":
 
-                def call(x=v, losses=losses, fn=fn, out=out):
-                    return fn(design, x, grid_i, losses, out=out)
+                    def call(x=v, losses=losses):
+                        pair = (np.empty(ready[0].shape), np.empty(ready[0].shape))
+                        return mrshock.flow_split(design, x, grid_i, losses, out=pair)
+
+                else:
+
+                    def call(x=v, losses=losses, fn=fn, out=out):
+                        return fn(design, x, grid_i, losses, out=out)
 
                 best, median = one_thread(lambda call=call: timings(call))
                 shuffled_best = one_thread(lambda call=call: timings(lambda: call(shuffled), 3))
@@ -152,8 +167,36 @@ def main():
                 )
     print(
         "  aims: >= 3e8 evaluations/s, >= 1000x the loop, <= 10 B/eval; x old: against the old "
-        "kernel\n  writing into ready arrays. flow_split gives two numbers (Q_o, Q_b) per "
-        "evaluation: 16 B of new output, 0 with out="
+        "kernel\n  writing into ready arrays. flow_split's new output is Q_o (8 B) and a copy of the "
+        "velocities (2 B at 4 currents),\n  Q_b by continuity on access; 'both' writes Q_o and Q_b "
+        "into two new arrays (its output before, 16 B)"
+    )
+    split = one_thread(lambda: mrshock.flow_split(design, v, grid_i))
+    t_bypass = timings(
+        lambda: (
+            FlowSplit(
+                split.orifice, velocity=v, diameter=design.geometry.strut_inner_diameter
+            ).bypass
+        )
+    )
+    print(
+        f"  flow_split's Q_b on first access (Q - Q_o, Eq 5): {n_evals / t_bypass[0]:.3e}/s "
+        f"(8 B/eval, as the pair of arrays had it)"
+    )
+
+    # a Herschel-Bulkley fluid (issue 13 item 5): an iteration per rebound point, against n = 1
+    hb = design.updated({"fluid.flow_index": 0.6})
+    v_hb = v[:: N_VELOCITIES // HB_VELOCITIES]
+    with warnings.catch_warnings():  # shear-thinning: turbulent above 2 m/s (warned, as it should)
+        warnings.simplefilter("ignore", ModelRangeWarning)
+        mrshock.pressure_drop(hb, v_hb[:10], grid_i)  # compile
+        t_hb = one_thread(lambda: timings(lambda: mrshock.pressure_drop(hb, v_hb, grid_i), 3))
+    t_one = one_thread(lambda: timings(lambda: mrshock.pressure_drop(design, v_hb, grid_i), 3))
+    n_hb = v_hb.size * CURRENTS.size
+    print(
+        f"  pressure_drop, Herschel-Bulkley n = 0.6, {v_hb.size:.0e} x {CURRENTS.size}: "
+        f"{n_hb / t_hb[0]:.3e}/s, {t_hb[0] / t_one[0]:.0f}x the time of n = 1 "
+        f"({n_hb / t_one[0]:.3e}/s); {n_hb / t_hb[0] / rate_loop['total']:.0f}x the Bingham loop"
     )
 
     fresh = timings(lambda: np.empty((CURRENTS.size, v.size)).fill(1.0))
