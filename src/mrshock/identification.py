@@ -522,7 +522,7 @@ def _intervals(
     [mean psi']^2 (J^T J)^-1 with the raw Jacobian J (``jac``, or sol.jac unweighted) and
     psi = rho'(z) r; for the linear loss this is s^2 (J^T J)^-1.
     """
-    from scipy.stats import t as student_t
+    from scipy.special import stdtrit  # Student t quantile (scipy.stats.t.ppf's own; 0.4 s less)
 
     r, n = np.asarray(sol.fun, dtype=float), len(names)
     m = r.size
@@ -538,7 +538,7 @@ def _intervals(
     s2 = float(np.dot(psi, psi)) / (m - n) / max(float(np.mean(dpsi)), 1e-12) ** 2
     cov = s2 * _normal_inverse(jac) * (m / m_eff)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    tq = float(student_t.ppf(0.5 + confidence / 2, m_eff - n))
+    tq = float(stdtrit(m_eff - n, 0.5 + confidence / 2))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
     return {

@@ -4,14 +4,17 @@ The paper estimates the stroke velocity "through stroke displacement and acceler
 the wire sensor and accelerometers mounted at the sprung and un-sprung masses" (§4.1) without
 saying how. Two estimators are offered:
 
-- :func:`savgol_velocity`: Savitzky-Golay differentiation of the stroke (scipy.signal.savgol_filter,
-  ``deriv=1``). Zero phase (no lag), but it smooths the peaks and passes stroke noise amplified by
-  1/dt.
+- :func:`savgol_velocity`: Savitzky-Golay differentiation of the stroke (as
+  scipy.signal.savgol_filter with ``deriv=1``). Zero phase (no lag), but it smooths the peaks and
+  passes stroke noise amplified by 1/dt.
 - :func:`fused_velocity`: a complementary filter of the stroke derivative (good at low frequency)
   and the integral of the relative acceleration (good at high frequency, but drifts with sensor
   bias). Written zero-phase: v = v_a + LP(v_s - v_a), with LP a forward-backward Butterworth
-  low-pass (scipy.signal.sosfiltfilt) and v_a the integrated acceleration, so that the low-pass on
-  v_s and the high-pass on v_a add up to one exactly.
+  low-pass (as scipy.signal.sosfiltfilt) and v_a the integrated acceleration, so that the low-pass
+  on v_s and the high-pass on v_a add up to one exactly.
+
+The filters are :mod:`mrshock.analysis.filters` (numpy, checked against scipy.signal within
+1e-12): importing scipy.signal alone would cost 0.6 s of every ``mrshock fit``.
 
 On synthetic traces (tests/test_analysis_velocity.py, bench/bench_analysis.py) the fusion has the
 smaller error at the same zero lag; it is the default when both accelerations are present.
@@ -25,6 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
+from .filters import butterworth_lowpass, cumulative_trapezoid, filtfilt_even, savgol_derivative
 
 #: Default Savitzky-Golay window [s] of a drop test and polynomial order.
 SAVGOL_WINDOW = 10e-3
@@ -104,7 +108,9 @@ def savgol_velocity(
     order: int = SAVGOL_ORDER,
     samples: int | None = None,
 ):
-    """Stroke velocity [m/s] by Savitzky-Golay differentiation (scipy.signal.savgol_filter).
+    """Stroke velocity [m/s] by Savitzky-Golay differentiation
+    (:func:`~mrshock.analysis.filters.savgol_derivative`, as scipy.signal.savgol_filter with
+    ``deriv=1, mode="interp"``).
 
     Parameters
     ----------
@@ -119,8 +125,6 @@ def savgol_velocity(
     samples : int, optional
         Window length in samples (odd, more than ``order``); overrides ``window``.
     """
-    from scipy.signal import savgol_filter
-
     dt = uniform_step(time)
     if samples is not None:
         if samples <= order or samples % 2 == 0:
@@ -138,7 +142,7 @@ def savgol_velocity(
             f"{window:g} s ({n} samples)",
             f"at most the trace length ({stroke.size} samples)",
         )
-    return savgol_filter(stroke, n, order, deriv=1, delta=dt, mode="interp")
+    return savgol_derivative(stroke, n, order, dt)
 
 
 def fused_velocity(
@@ -159,21 +163,18 @@ def fused_velocity(
     velocity (accelerometer bias and drift are removed); above it the accelerometers do (stroke
     noise is removed).
     """
-    from scipy.integrate import cumulative_trapezoid
-    from scipy.signal import butter, sosfiltfilt
-
     dt = uniform_step(time)
     nyquist = 0.5 / dt
     if not 0 < crossover < nyquist:
         raise InputError("crossover", crossover, f"a frequency between 0 and {nyquist:g} Hz")
     v_s = savgol_velocity(time, stroke, window)
     s_ddot = np.asarray(accel_unsprung, dtype=float) - np.asarray(accel_sprung, dtype=float)
-    v_a = cumulative_trapezoid(s_ddot, dx=dt, initial=0.0)
-    sos = butter(order, crossover / nyquist, output="sos")
+    v_a = cumulative_trapezoid(s_ddot, dt)
+    sos = butterworth_lowpass(order, crossover / nyquist)
     # Even (mirror) padding over one crossover period: odd padding would double the weight of
     # the first and last stroke derivative, the noisiest values of a Savitzky-Golay fit.
     pad = min(v_s.size - 1, round(1.0 / (crossover * dt)))
-    return v_a + sosfiltfilt(sos, v_s - v_a, padtype="even", padlen=pad)
+    return v_a + filtfilt_even(sos, v_s - v_a, pad)
 
 
 def estimate_velocity(trace, method: str = "auto", **options) -> np.ndarray:
