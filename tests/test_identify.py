@@ -261,3 +261,19 @@ def test_default_parameters_add_k_oc_where_the_minor_loss_matters(kang, truth_de
         assert ("k_oc" in names) == (share >= MINOR_LOSS_SHARE), why
     assert default_parameters(kang, fast)[0] == ["mu", "tau0", "k_oc"]
     assert default_parameters(kang, slow)[0] == ["mu", "tau0"]
+
+
+@pytest.mark.parametrize("levels", [[0.0], [0.0, 0.5, 1.0], [0.0, 0.25, 0.5, 0.75, 1.0]])
+def test_pressure_model_per_current_equals_the_array_call(kang, levels):
+    """The fit's model evaluates each constant current apart (a float current: the valve's
+    cheaper path) when there are few: the values are those of one call with the array of
+    currents, bit for bit; with more levels it is that call."""
+    from mrshock.identification import pressure_model
+    from mrshock.valve import pressure_drop
+
+    rng = np.random.default_rng(3)
+    v = rng.uniform(-2.5, 2.5, 900)
+    i = rng.choice(levels, v.size)
+    x = [0.31, 210.0]
+    expected = pressure_drop(apply_parameters(kang, dict(zip(TRUTH, x))), v, i)
+    assert np.array_equal(pressure_model(kang, list(TRUTH), v, i)(x), expected)

@@ -135,8 +135,22 @@ def validate_curve(curve: Curve, field: str, *, zero_at_origin: bool = False) ->
     """Check that a curve is usable: finite, a proper range, increasing over its range.
 
     An increasing curve is what the physics needs (more current, more field; more field, more
-    yield stress); a table must have strictly increasing x and non-decreasing y.
+    yield stress); a table must have strictly increasing x and non-decreasing y. A curve that
+    passed is remembered (curves are frozen): a design rebuilt with other fields, as a fit does
+    on each evaluation, does not sample its curves again.
     """
+    try:
+        _validated(curve, field, zero_at_origin)
+    except TypeError:  # an unhashable curve (arrays in place of tuples): checked each time
+        _check_curve(curve, field, zero_at_origin)
+
+
+@functools.lru_cache(maxsize=256)
+def _validated(curve: Curve, field: str, zero_at_origin: bool) -> None:
+    _check_curve(curve, field, zero_at_origin)
+
+
+def _check_curve(curve: Curve, field: str, zero_at_origin: bool) -> None:
     lo, hi = curve.x_range
     if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
         raise DesignError(f"{field}.range", (lo, hi), "two finite ends, the second above the first")

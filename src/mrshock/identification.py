@@ -404,10 +404,7 @@ def identify(
     x_scale = np.where(x_start != 0, np.abs(x_start), np.maximum(np.abs(hi - lo) * 1e-3, 1e-12))
     x_start = np.clip(x_start, lo + 1e-12 * x_scale, hi - 1e-12 * x_scale)
     count = [0]
-
-    def model(x, sel=slice(None)):
-        d = apply_parameters(design, dict(zip(names, x)))
-        return np.asarray(pressure_drop(d, v[sel], cur[sel], losses))
+    model = pressure_model(design, names, v, cur, losses)
 
     def residual(x):
         r = model(x) - meas
@@ -423,16 +420,14 @@ def identify(
     options = {"bounds": (lo, hi), "x_scale": x_scale, "loss": loss, "f_scale": f_scale}
     sol = least_squares(residual, x_start, max_nfev=max_nfev, method="trf", **options)
     fitted = _intervals(names, sol, blk, confidence, correlation == "ar1", loss, f_scale)
+
+    def refit(sel):
+        f, m = pressure_model(design, names, v[sel], cur[sel], losses), meas[sel]
+        start = np.clip(sol.x, lo, hi)
+        return least_squares(lambda x: f(x) - m, start, max_nfev=50, method="trf", **options).x
+
     boot = block_bootstrap(
-        lambda sel: (
-            least_squares(
-                lambda x: model(x, sel) - meas[sel],
-                np.clip(sol.x, lo, hi),
-                max_nfev=50,
-                method="trf",
-                **options,
-            ).x
-        ),
+        refit,
         names,
         blk,
         bootstrap,
@@ -464,6 +459,43 @@ def identify(
         findings=findings,
         residual_test=test,
     )
+
+
+#: Most distinct currents for which :func:`pressure_model` evaluates each current apart.
+CURRENT_LEVELS = 4
+
+
+def pressure_model(design, names, velocity, current, losses: str = "total"):
+    """The fitted model: parameter values x (SI, in the order of ``names``) -> pressure drop
+    P1 - P2 [Pa] (:func:`mrshock.valve.pressure_drop`) at the samples' stroke velocity [m/s]
+    and current [A].
+
+    Samples of one current (a drop test's constant current; up to :data:`CURRENT_LEVELS`
+    currents) go to ``pressure_drop`` with the current as a float: the valve's path for one
+    current, which costs half as much per call as an array of currents and gives the same
+    values bit for bit. Other currents (or non-finite ones, so that the valve's error names
+    them) go as an array.
+    """
+    velocity = np.asarray(velocity, dtype=float)
+    current = np.asarray(current, dtype=float)
+    levels = np.unique(current) if np.all(np.isfinite(current)) else current
+    parts = None
+    if 0 < levels.size <= CURRENT_LEVELS:
+        parts = [np.flatnonzero(current == i) for i in levels]
+        parts = [(float(i), idx, velocity[idx]) for i, idx in zip(levels, parts)]
+
+    def model(x):
+        d = apply_parameters(design, dict(zip(names, x)))
+        if parts is None:
+            return np.asarray(pressure_drop(d, velocity, current, losses))
+        if len(parts) == 1:
+            return np.asarray(pressure_drop(d, velocity, parts[0][0], losses))
+        out = np.empty_like(velocity)
+        for i, idx, v in parts:
+            out[idx] = pressure_drop(d, v, i, losses)
+        return out
+
+    return model
 
 
 def traces_of_kind(traces, kind: str, expected: str) -> list:
@@ -718,17 +750,22 @@ def block_bootstrap(refit, names, block, n: int, rng, confidence: float) -> dict
     damper test, phases or files of drop tests) with replacement, each refitted by
     ``refit(sample_index) -> x``. Blocks keep the residuals' correlation and the model error that
     varies between them (the Jacobian interval assumes neither); name -> (low, high), empty for
-    ``n = 0``."""
+    ``n = 0``.
+
+    A resample is its multiset of blocks (the fit's sum of squares does not depend on their
+    order): the drawn blocks are taken in sorted order, and a multiset drawn again reuses its
+    refit (with 4 blocks, 100 draws hold about 32 different ones)."""
     if not n:
         return {}
     blocks = np.unique(block)
     members = [np.flatnonzero(block == b) for b in blocks]
-    draws = np.array(
-        [
-            refit(np.concatenate([members[k] for k in rng.integers(0, blocks.size, blocks.size)]))
-            for _ in range(int(n))
-        ]
-    )
+    refits, draws = {}, []
+    for _ in range(int(n)):
+        key = tuple(np.sort(rng.integers(0, blocks.size, blocks.size)).tolist())
+        if key not in refits:
+            refits[key] = refit(np.concatenate([members[k] for k in key]))
+        draws.append(refits[key])
+    draws = np.array(draws)
     a = (1 - confidence) / 2
     return {
         p: (float(np.quantile(draws[:, k], a)), float(np.quantile(draws[:, k], 1 - a)))

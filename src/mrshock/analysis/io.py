@@ -177,15 +177,26 @@ def _read_sidecar(path: Path) -> dict:
     }
 
 
-def _read_table(path: Path, fmt: str | None):
-    import pandas as pd
+#: Cells read as missing (NaN): pandas.read_csv's default ``na_values``, so that a file reads the
+#: same as it did through pandas.
+MISSING_CELLS = frozenset(
+    "|#N/A|#N/A N/A|#NA|-1.#IND|-1.#QNAN|-NaN|-nan|1.#IND|1.#QNAN|<NA>|N/A|NA|NULL|NaN|None|n/a|"
+    "nan|null".split("|")
+)
 
+
+def _read_table(path: Path, fmt: str | None) -> dict:
+    """The file's table as ``{column name: values}``: float arrays, or the cells as text (an
+    object array) for a column that is not all numbers (read_trace names it)."""
     fmt = (fmt or path.suffix.lstrip(".")).lower()
     try:
         if fmt == "csv":
-            return pd.read_csv(path, comment="#", skipinitialspace=True)
+            return _read_csv(path)
         if fmt in ("parquet", "pq"):
-            return pd.read_parquet(path)
+            import pandas as pd
+
+            df = pd.read_parquet(path)
+            return {str(c): df[c].to_numpy() for c in df.columns}
     except FileNotFoundError:
         raise InputError("trace", str(path), "an existing file") from None
     except (OSError, ValueError) as exc:
@@ -193,10 +204,48 @@ def _read_table(path: Path, fmt: str | None):
     raise InputError("trace format", fmt, '"csv" or "parquet" (from the file suffix or format=)')
 
 
+def _read_csv(path: Path) -> dict:
+    """A CSV file read with the csv module and numpy, as ``pandas.read_csv(path, comment="#",
+    skipinitialspace=True)`` read it (pandas' import alone cost 0.35 s of every ``mrshock fit``):
+    text after ``#`` and blank lines are ignored, the first line is the header (a repeated name
+    gets ``.1``, ``.2``), a short row is padded with missing cells, a long one is an error, and
+    :data:`MISSING_CELLS` are NaN. ValueError for a file without a header or with a long row."""
+    import csv
+
+    with open(path, newline="", encoding="utf-8-sig") as f:
+        lines = (line.split("#", 1)[0] for line in f)
+        rows = [r for r in csv.reader(lines, skipinitialspace=True) if r and r != [""]]
+    if not rows:
+        raise ValueError("no header line")
+    header, width = [], len(rows[0])
+    for name in rows[0]:
+        unique, k = name, 0
+        while unique in header:
+            k += 1
+            unique = f"{name}.{k}"
+        header.append(unique)
+    for j, r in enumerate(rows[1:], start=2):
+        if len(r) > width:
+            raise ValueError(f"data line {j} has {len(r)} fields, the header {width}")
+        r.extend([""] * (width - len(r)))
+    return {name: _cells(list(cells)) for name, cells in zip(header, zip(*rows[1:]))}
+
+
+def _cells(cells: list) -> np.ndarray:
+    """A column's cells as floats, missing cells NaN; as text if any cell is not a number."""
+    try:
+        return np.array(cells, dtype=float)
+    except ValueError:
+        try:
+            return np.array([np.nan if c.strip() in MISSING_CELLS else c for c in cells], float)
+        except ValueError:
+            return np.array(cells, dtype=object)
+
+
 def _resolve(df, columns: dict, units: dict):
     """signal -> (file column, unit) from the mapping, the header "name [unit]" and aliases."""
     header = {}
-    for col in df.columns:
+    for col in df:
         m = _HEADER.match(str(col))
         name, unit = (m["name"], m["unit"].strip()) if m else (str(col).strip(), None)
         header[str(col)] = (name, unit)
@@ -559,7 +608,7 @@ def read_trace(
         side = _read_sidecar(side_path)
     df = _read_table(path, format)
     resolved = _resolve(df, {**side["columns"], **cols}, {**side["units"], **unit_map})
-    _require(resolved, df.columns)
+    _require(resolved, df)
     damper = (
         "force" in resolved
         and "pressure_drop" not in resolved
@@ -572,7 +621,7 @@ def read_trace(
         try:
             raw = np.asarray(df[col], dtype=float)
         except (TypeError, ValueError):
-            raise InputError(f"column {col!r}", str(df[col].dtype), "numbers") from None
+            raise InputError(f"column {col!r}", "text cells", "numbers") from None
         inf = np.isinf(raw)
         if inf.any():
             raise InputError(
