@@ -277,3 +277,77 @@ def test_pressure_model_per_current_equals_the_array_call(kang, levels):
     x = [0.31, 210.0]
     expected = pressure_drop(apply_parameters(kang, dict(zip(TRUTH, x))), v, i)
     assert np.array_equal(pressure_model(kang, list(TRUTH), v, i)(x), expected)
+
+
+def _small_problem(kang, truth_design):
+    from mrshock.identification import pressure_model
+
+    tr = _traces(truth_design, Noise(pressure=5e3))[2]
+    v, m = tr.stroke_velocity, tr.pressure_drop
+    f = pressure_model(kang, ["mu", "tau0", "k_oc"], v, np.zeros_like(v))
+    lo, hi = np.array([1e-4, 0.0, 0.0]), np.array([100.0, 1e5, 1e3])
+    return (lambda x: f(x) - m), lo, hi
+
+
+def test_forward_difference_is_least_squares_own_jacobian(kang, truth_design):
+    """The refits' Jacobian rule is scipy's "2-point": at the solution it reproduces the Jacobian
+    least_squares returns (computed there by its own finite differences)."""
+    from scipy.optimize import least_squares
+
+    from mrshock.identification import forward_difference
+
+    fun, lo, hi = _small_problem(kang, truth_design)
+    sol = least_squares(fun, [0.3, 200.0, 2.0], bounds=(lo, hi), method="trf")
+    jac = forward_difference(fun, sol.x, sol.fun, lo, hi)
+    np.testing.assert_allclose(jac, sol.jac, rtol=1e-12, atol=0)
+
+
+def test_warm_refit_finds_the_cold_refits_minimum(kang, truth_design):
+    """A refit given the residuals and Jacobian at its start reaches the minimum a plain
+    least_squares run from that start reaches, within the solver's tolerance (xtol 1e-8)."""
+    from scipy.optimize import least_squares
+
+    from mrshock.identification import forward_difference, warm_problem
+
+    fun, lo, hi = _small_problem(kang, truth_design)
+    x0 = np.array([0.29, 225.0, 2.6])
+    sub = np.arange(0, 3000, 2)
+    count = [0]
+
+    def part(x):
+        count[0] += 1
+        return fun(x)[sub]
+
+    cold = least_squares(part, x0, bounds=(lo, hi), method="trf")
+    cold_evaluations, count[0] = count[0], 0
+    r0 = fun(x0)
+    j0 = forward_difference(fun, x0, r0, lo, hi)
+    warm_fun, warm_jac = warm_problem(part, x0, r0[sub], j0[sub], lo, hi)
+    warm = least_squares(warm_fun, x0, jac=warm_jac, bounds=(lo, hi), method="trf")
+    np.testing.assert_allclose(warm.x, cold.x, rtol=1e-7)
+    assert count[0] == cold_evaluations - 4  # the start's residuals and 3 Jacobian columns
+
+
+def test_block_bootstrap_refits_each_multiset_once():
+    """Draws of the same blocks in any order are one least-squares problem: refitted once, and
+    the intervals are those of refitting every draw."""
+    from mrshock.identification import block_bootstrap
+
+    block = np.repeat([1, 2, 3, 10001], [5, 7, 3, 4])
+    calls = []
+
+    def refit(sel):
+        calls.append(tuple(sel))
+        return np.array([np.mean(np.sin(sel)), float(sel.size)])
+
+    out = block_bootstrap(refit, ["a", "b"], block, 200, np.random.default_rng(1), 0.9)
+    assert len(calls) == len(set(calls)) < 200
+    rng, members = np.random.default_rng(1), [np.flatnonzero(block == b) for b in np.unique(block)]
+    draws = np.array(
+        [
+            refit(np.concatenate([members[k] for k in np.sort(rng.integers(0, 4, 4))]))
+            for _ in range(200)
+        ]
+    )
+    for k, p in enumerate(["a", "b"]):
+        assert out[p] == (np.quantile(draws[:, k], 0.05), np.quantile(draws[:, k], 0.95))

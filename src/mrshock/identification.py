@@ -421,10 +421,16 @@ def identify(
     sol = least_squares(residual, x_start, max_nfev=max_nfev, method="trf", **options)
     fitted = _intervals(names, sol, blk, confidence, correlation == "ar1", loss, f_scale)
 
+    # Each refit starts at the fit, where its residuals and Jacobian are rows of the fit's.
+    x_fit = np.clip(sol.x, lo, hi)
+    if bootstrap:
+        r_fit = model(x_fit) - meas
+        j_fit = forward_difference(lambda x: model(x) - meas, x_fit, r_fit, lo, hi)
+
     def refit(sel):
         f, m = pressure_model(design, names, v[sel], cur[sel], losses), meas[sel]
-        start = np.clip(sol.x, lo, hi)
-        return least_squares(lambda x: f(x) - m, start, max_nfev=50, method="trf", **options).x
+        fun, jac = warm_problem(lambda x: f(x) - m, x_fit, r_fit[sel], j_fit[sel], lo, hi)
+        return least_squares(fun, x_fit, jac=jac, max_nfev=50, method="trf", **options).x
 
     boot = block_bootstrap(
         refit,
@@ -459,6 +465,45 @@ def identify(
         findings=findings,
         residual_test=test,
     )
+
+
+def forward_difference(fun, x, f0, lo, hi) -> np.ndarray:
+    """Jacobian of ``fun`` at ``x`` by forward differences, as least_squares' ``jac="2-point"``:
+    step h_j = sqrt(eps) max(1, |x_j|) with the sign of x_j (scipy's rule), reversed where it
+    would leave the bounds [lo, hi]; the column is (fun(x + h_j e_j) - f0) / h_j with the step
+    as represented (x_j + h_j - x_j)."""
+    h = np.sqrt(np.finfo(float).eps) * np.where(x >= 0, 1.0, -1.0) * np.maximum(1.0, np.abs(x))
+    h = np.where((x + h > hi) | (x + h < lo), -h, h)
+    jac = np.empty((np.size(f0), x.size))
+    for j in range(x.size):
+        xj = x.copy()
+        xj[j] += h[j]
+        jac[:, j] = (fun(xj) - f0) / (xj[j] - x[j])
+    return jac
+
+
+def warm_problem(fun, x0, f0, j0, lo, hi):
+    """``(fun, jac)`` for least_squares of a problem whose residuals ``f0`` and Jacobian ``j0`` at
+    its start ``x0`` are known (a bootstrap refit started at the fit: rows of the fit's): at x0
+    they are returned, elsewhere computed (:func:`forward_difference`, from the residuals of the
+    last evaluation at that point). Saves the start's evaluation and Jacobian, 4 of the 13 model
+    evaluations of a typical 3-parameter refit; the minimum found is the same."""
+    last = [x0, f0]
+
+    def residuals(x):
+        if np.array_equal(x, x0):
+            return f0.copy()
+        r = fun(x)
+        last[:] = [x.copy(), r]
+        return r
+
+    def jacobian(x):
+        if np.array_equal(x, x0):
+            return j0.copy()
+        r = last[1] if np.array_equal(x, last[0]) else residuals(x)
+        return forward_difference(fun, x, r, lo, hi)
+
+    return residuals, jacobian
 
 
 #: Most distinct currents for which :func:`pressure_model` evaluates each current apart.
