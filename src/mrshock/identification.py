@@ -232,8 +232,8 @@ class Identification(_Fit):
 
     def plot_residuals(self, path):
         """Residual plot: residual [kPa] against stroke velocity [m/s], one colour per trace, and
-        its histogram. Saved with matplotlib (fixed margins: no tight-layout pass); returns the
-        path."""
+        its histogram. Saved with matplotlib (fixed margins: no tight-layout pass; fast PNG
+        compression, as ``mrshock fit`` writes it on every run); returns the path."""
         fig, (ax, axh) = new_figure(1, 2, figsize=(10, 4), width_ratios=(3, 1))
         fig.subplots_adjust(left=0.08, right=0.99, bottom=0.12, top=0.92, wspace=0.25)
         for j in np.unique(self.trace_index):
@@ -249,7 +249,7 @@ class Identification(_Fit):
         axh.hist(self.residuals / 1e3, bins=40, orientation="horizontal", color="0.5")
         axh.set_xlabel("samples [-]")
         axh.set_ylabel("residual [kPa]")
-        return save_figure(fig, path, tight=False)
+        return save_figure(fig, path, tight=False, png_level=1)
 
 
 def _lag1_autocorrelation(r: np.ndarray, index: np.ndarray) -> float:
