@@ -1,5 +1,6 @@
 """Benchmark of command-line start-up: ``curve``, ``check``, ``losses --method handbook``, ``fit``
-(on two synthetic traces, and the README's example on the three 0 A drops of examples/).
+(on two synthetic traces, also with ``--bootstrap 0`` to show the refits' share, and the README's
+example on the three 0 A drops of examples/).
 
 Each command runs as its own process, warm (file cache and numba cache filled by a first run),
 best of N, wall and CPU time (user + sys of the child: on a shared machine CPU time is the steadier
@@ -88,6 +89,8 @@ def main():
                 "--force",
             ],
             "fit": ["fit", *files, "--out", f"{tmp}/fitted.toml", "--force"],
+            # the same without the 100 bootstrap refits: their share of "fit"
+            "fit-noboot": ["fit", *files, "--bootstrap", "0", "--out", f"{tmp}/nb.toml", "--force"],
             "fit-readme": [
                 "fit",
                 *EXAMPLES,
