@@ -235,8 +235,8 @@ class Identification(_Fit):
 
     def plot_residuals(self, path):
         """Residual plot: residual [kPa] against stroke velocity [m/s], one colour per trace, and
-        its histogram. Saved with matplotlib (fixed margins: no tight-layout pass); returns the
-        path."""
+        its histogram. Saved with matplotlib (fixed margins: no tight-layout pass; fast PNG
+        compression, as ``mrshock fit`` writes it on every run); returns the path."""
         fig, (ax, axh) = new_figure(1, 2, figsize=(10, 4), width_ratios=(3, 1))
         fig.subplots_adjust(left=0.08, right=0.99, bottom=0.12, top=0.92, wspace=0.25)
         for j in np.unique(self.trace_index):
@@ -252,7 +252,7 @@ class Identification(_Fit):
         axh.hist(self.residuals / 1e3, bins=40, orientation="horizontal", color="0.5")
         axh.set_xlabel("samples [-]")
         axh.set_ylabel("residual [kPa]")
-        return save_figure(fig, path, tight=False)
+        return save_figure(fig, path, tight=False, png_level=1)
 
 
 def _lag1_autocorrelation(r: np.ndarray, index: np.ndarray) -> float:
@@ -407,10 +407,7 @@ def identify(
     x_scale = np.where(x_start != 0, np.abs(x_start), np.maximum(np.abs(hi - lo) * 1e-3, 1e-12))
     x_start = np.clip(x_start, lo + 1e-12 * x_scale, hi - 1e-12 * x_scale)
     count = [0]
-
-    def model(x, sel=slice(None)):
-        d = apply_parameters(design, dict(zip(names, x)))
-        return np.asarray(pressure_drop(d, v[sel], cur[sel], losses))
+    model = pressure_model(design, names, v, cur, losses)
 
     def residual(x):
         r = model(x) - meas
@@ -426,16 +423,20 @@ def identify(
     options = {"bounds": (lo, hi), "x_scale": x_scale, "loss": loss, "f_scale": f_scale}
     sol = least_squares(residual, x_start, max_nfev=max_nfev, method="trf", **options)
     fitted = _intervals(names, sol, blk, confidence, correlation == "ar1", loss, f_scale)
+
+    # Each refit starts at the fit, where its residuals and Jacobian are rows of the fit's.
+    x_fit = np.clip(sol.x, lo, hi)
+    if bootstrap:
+        r_fit = model(x_fit) - meas
+        j_fit = forward_difference(lambda x: model(x) - meas, x_fit, r_fit, lo, hi)
+
+    def refit(sel):
+        f, m = pressure_model(design, names, v[sel], cur[sel], losses), meas[sel]
+        fun, jac = warm_problem(lambda x: f(x) - m, x_fit, r_fit[sel], j_fit[sel], lo, hi)
+        return least_squares(fun, x_fit, jac=jac, max_nfev=50, method="trf", **options).x
+
     boot = block_bootstrap(
-        lambda sel: (
-            least_squares(
-                lambda x: model(x, sel) - meas[sel],
-                np.clip(sol.x, lo, hi),
-                max_nfev=50,
-                method="trf",
-                **options,
-            ).x
-        ),
+        refit,
         names,
         blk,
         bootstrap,
@@ -467,6 +468,82 @@ def identify(
         findings=findings,
         residual_test=test,
     )
+
+
+def forward_difference(fun, x, f0, lo, hi) -> np.ndarray:
+    """Jacobian of ``fun`` at ``x`` by forward differences, as least_squares' ``jac="2-point"``:
+    step h_j = sqrt(eps) max(1, |x_j|) with the sign of x_j (scipy's rule), reversed where it
+    would leave the bounds [lo, hi]; the column is (fun(x + h_j e_j) - f0) / h_j with the step
+    as represented (x_j + h_j - x_j)."""
+    h = np.sqrt(np.finfo(float).eps) * np.where(x >= 0, 1.0, -1.0) * np.maximum(1.0, np.abs(x))
+    h = np.where((x + h > hi) | (x + h < lo), -h, h)
+    jac = np.empty((np.size(f0), x.size))
+    for j in range(x.size):
+        xj = x.copy()
+        xj[j] += h[j]
+        jac[:, j] = (fun(xj) - f0) / (xj[j] - x[j])
+    return jac
+
+
+def warm_problem(fun, x0, f0, j0, lo, hi):
+    """``(fun, jac)`` for least_squares of a problem whose residuals ``f0`` and Jacobian ``j0`` at
+    its start ``x0`` are known (a bootstrap refit started at the fit: rows of the fit's): at x0
+    they are returned, elsewhere computed (:func:`forward_difference`, from the residuals of the
+    last evaluation at that point). Saves the start's evaluation and Jacobian, 4 of the 13 model
+    evaluations of a typical 3-parameter refit; the minimum found is the same."""
+    last = [x0, f0]
+
+    def residuals(x):
+        if np.array_equal(x, x0):
+            return f0.copy()
+        r = fun(x)
+        last[:] = [x.copy(), r]
+        return r
+
+    def jacobian(x):
+        if np.array_equal(x, x0):
+            return j0.copy()
+        r = last[1] if np.array_equal(x, last[0]) else residuals(x)
+        return forward_difference(fun, x, r, lo, hi)
+
+    return residuals, jacobian
+
+
+#: Most distinct currents for which :func:`pressure_model` evaluates each current apart.
+CURRENT_LEVELS = 4
+
+
+def pressure_model(design, names, velocity, current, losses: str = "total"):
+    """The fitted model: parameter values x (SI, in the order of ``names``) -> pressure drop
+    P1 - P2 [Pa] (:func:`mrshock.valve.pressure_drop`) at the samples' stroke velocity [m/s]
+    and current [A].
+
+    Samples of one current (a drop test's constant current; up to :data:`CURRENT_LEVELS`
+    currents) go to ``pressure_drop`` with the current as a float: the valve's path for one
+    current, which costs half as much per call as an array of currents and gives the same
+    values bit for bit. Other currents (or non-finite ones, so that the valve's error names
+    them) go as an array.
+    """
+    velocity = np.asarray(velocity, dtype=float)
+    current = np.asarray(current, dtype=float)
+    levels = np.unique(current) if np.all(np.isfinite(current)) else current
+    parts = None
+    if 0 < levels.size <= CURRENT_LEVELS:
+        parts = [np.flatnonzero(current == i) for i in levels]
+        parts = [(float(i), idx, velocity[idx]) for i, idx in zip(levels, parts)]
+
+    def model(x):
+        d = apply_parameters(design, dict(zip(names, x)))
+        if parts is None:
+            return np.asarray(pressure_drop(d, velocity, current, losses))
+        if len(parts) == 1:
+            return np.asarray(pressure_drop(d, velocity, parts[0][0], losses))
+        out = np.empty_like(velocity)
+        for i, idx, v in parts:
+            out[idx] = pressure_drop(d, v, i, losses)
+        return out
+
+    return model
 
 
 def traces_of_kind(traces, kind: str, expected: str) -> list:
@@ -525,7 +602,7 @@ def _intervals(
     [mean psi']^2 (J^T J)^-1 with the raw Jacobian J (``jac``, or sol.jac unweighted) and
     psi = rho'(z) r; for the linear loss this is s^2 (J^T J)^-1.
     """
-    from scipy.stats import t as student_t
+    from scipy.special import stdtrit  # Student t quantile (scipy.stats.t.ppf's own; 0.4 s less)
 
     r, n = np.asarray(sol.fun, dtype=float), len(names)
     m = r.size
@@ -541,7 +618,7 @@ def _intervals(
     s2 = float(np.dot(psi, psi)) / (m - n) / max(float(np.mean(dpsi)), 1e-12) ** 2
     cov = s2 * _normal_inverse(jac) * (m / m_eff)
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    tq = float(student_t.ppf(0.5 + confidence / 2, m_eff - n))
+    tq = float(stdtrit(m_eff - n, 0.5 + confidence / 2))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(se, se)
     return {
@@ -721,17 +798,22 @@ def block_bootstrap(refit, names, block, n: int, rng, confidence: float) -> dict
     damper test, phases or files of drop tests) with replacement, each refitted by
     ``refit(sample_index) -> x``. Blocks keep the residuals' correlation and the model error that
     varies between them (the Jacobian interval assumes neither); name -> (low, high), empty for
-    ``n = 0``."""
+    ``n = 0``.
+
+    A resample is its multiset of blocks (the fit's sum of squares does not depend on their
+    order): the drawn blocks are taken in sorted order, and a multiset drawn again reuses its
+    refit (with 4 blocks, 100 draws hold about 32 different ones)."""
     if not n:
         return {}
     blocks = np.unique(block)
     members = [np.flatnonzero(block == b) for b in blocks]
-    draws = np.array(
-        [
-            refit(np.concatenate([members[k] for k in rng.integers(0, blocks.size, blocks.size)]))
-            for _ in range(int(n))
-        ]
-    )
+    refits, draws = {}, []
+    for _ in range(int(n)):
+        key = tuple(np.sort(rng.integers(0, blocks.size, blocks.size)).tolist())
+        if key not in refits:
+            refits[key] = refit(np.concatenate([members[k] for k in key]))
+        draws.append(refits[key])
+    draws = np.array(draws)
     a = (1 - confidence) / 2
     return {
         p: (float(np.quantile(draws[:, k], a)), float(np.quantile(draws[:, k], 1 - a)))
