@@ -20,6 +20,7 @@ from mrshock.analysis.damper import (
     identify_damper,
     model_force,
     symmetric_pressure_drop,
+    valve_with_pre_yield,
 )
 from mrshock.analysis.synthetic import bingham_slit_pressure_drop, first_order_lag
 from mrshock.trace import Trace
@@ -91,20 +92,50 @@ def test_bouc_wen_kernel_against_solve_ivp(spencer):
     assert np.max(np.abs(f - ref)) < 5e-3 * np.max(np.abs(ref))
 
 
-def test_compliance_of_a_linear_valve_is_maxwells_exact_solution():
+@pytest.mark.parametrize("c_pre", [None, 3000.0])
+def test_compliance_of_a_linear_valve_is_maxwells_exact_solution(c_pre):
     """With a linear valve F_valve = c s_dot the compliance model is a Maxwell element,
     dF/dt = k (v - F / c); along v = V cos(w t) from F(0) = c V its exact solution is
     F = c V / (1 + (w T)^2) (cos w t + w T sin w t) + c V (w T)^2 / (1 + (w T)^2) exp(-t / T),
-    T = c / k. The kernel (TR-BDF2, exact per-step solve, sub-stepped) within 0.3 % of peak."""
-    c, k, big_v, w = 2000.0, 4e5, 0.1, 2 * math.pi * 2.0
+    T = c / k. A pre-yield path c_pre in parallel (flows add) makes the dashpot
+    c c_pre / (c + c_pre). The kernel (TR-BDF2, exact per-step solve, sub-stepped) within 0.3 %
+    of peak."""
+    c_valve, k, big_v, w = 2000.0, 4e5, 0.1, 2 * math.pi * 2.0
+    c = c_valve if c_pre is None else c_valve * c_pre / (c_valve + c_pre)
     t = np.arange(0, 2.0, 1e-3)
     v = big_v * np.cos(w * t)
-    f = compliant_force(lambda s: c * s, t, v, k)
+    f = compliant_force(lambda s: c_valve * s, t, v, k, c_pre)
     tau = c / k
     wt = w * tau
     exact = c * big_v / (1 + wt**2) * (np.cos(w * t) + wt * np.sin(w * t))
     exact += c * big_v * wt**2 / (1 + wt**2) * np.exp(-t / tau)
     assert np.max(np.abs(f - exact)) < 3e-3 * c * big_v
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    f_y=st.floats(10.0, 2000.0),
+    c=st.floats(100.0, 1e4),
+    ratio=st.floats(3.0, 1e3),
+    v=st.floats(-0.3, 0.3),
+)
+def test_pre_yield_path_is_bi_viscous(f_y, c, ratio, v):
+    """A rigid Bingham valve F = F_y sgn(s_dot) + c s_dot with the pre-yield path c_pre in
+    parallel: below the yield force F = c_pre s_dot (the bi-viscous pre-yield branch), above it
+    the speeds add, s_dot = (F - F_y) / c + F / c_pre, so F = (s_dot + F_y / c) / (1 / c +
+    1 / c_pre) for s_dot > F_y / c_pre (and odd). Exact to the valve table's knee point."""
+    c_pre = ratio * c
+
+    def valve(s):
+        return f_y * np.sign(s) + c * s
+
+    f = valve_with_pre_yield(valve, np.array([v, 0.3, -0.3]), c_pre)[0]
+    v_yield = f_y / c_pre
+    if abs(v) <= v_yield:
+        exact = c_pre * v
+    else:
+        exact = math.copysign((abs(v) + f_y / c) / (1 / c + 1 / c_pre), v)
+    assert f == pytest.approx(exact, rel=1e-5, abs=1e-6 * f_y)
 
 
 def test_compliance_below_yield_is_a_spring(kang):
@@ -208,14 +239,13 @@ def test_fit_of_data_from_another_model(kang):
     assert res.curves["mu"]["value"][1] > res.curves["mu"]["value"][0]  # mu(I) rises
 
 
-def test_fit_of_compliant_data_from_another_valve(kang):
-    """Data made with chamber compliance (k_h = 3e6 N/m) behind exact Bingham slit flow (not
-    Yang's c), with noise: the default symmetric fit (mu, tau_y, k_h) recovers k_h within 15 %
-    and mu within 10 %, and beats both the rigid valve and the Bingham baseline."""
-    g = kang.geometry
+def _compliant_slit_trace(design, mu, tau, k, c_pre=None):
+    """A 10 mm 2 Hz sine test at 0.5 A, 1 kHz, whose force is exact Bingham slit flow (not
+    Yang's c) behind chamber compliance k [N/m], with a pre-yield path c_pre [N s/m] in parallel
+    if given, and 5 N of noise; the velocity is exact (``stroke_velocity``)."""
+    g = design.geometry
     area = math.pi / 4 * g.strut_inner_diameter**2
     w = math.pi * g.orifice_diameter
-    mu, tau, k = 1.2, 4000.0, 3e6
 
     def slit_force(v):
         q = area * v
@@ -228,20 +258,32 @@ def test_fit_of_compliant_data_from_another_valve(kang):
     t = np.arange(0, 3.0, 1e-3)
     x = 0.01 * np.sin(4 * math.pi * t)
     v = 0.04 * math.pi * np.cos(4 * math.pi * t)
-    f = compliant_force(slit_force, t, v, k) + 5 * np.random.default_rng(3).standard_normal(t.size)
-    tr = Trace(
+    f = compliant_force(slit_force, t, v, k, c_pre)
+    return Trace(
         time=t,
         stroke=x,
         stroke_velocity=v,
-        force=f,
+        force=f + 5 * np.random.default_rng(3).standard_normal(t.size),
         current=np.full(t.size, 0.5),
         meta={"notes": []},
     )
+
+
+def test_fit_of_compliant_data_from_another_valve(kang):
+    """Data made with chamber compliance (k_h = 3e6 N/m) behind exact Bingham slit flow (not
+    Yang's c), with noise: the symmetric fit of mu, tau_y and k_h recovers k_h within 15 % and
+    mu within 10 %, and beats both the rigid valve and the Bingham baseline."""
+    mu, k = 1.2, 3e6
+    tr = _compliant_slit_trace(kang, mu, 4000.0, k)
     res = identify_damper(
-        kang, [tr], bootstrap=0, baselines=("bingham",), velocity_method="measured"
+        kang,
+        [tr],
+        ("mu", "tau_y", "k_h"),
+        bootstrap=0,
+        baselines=("bingham",),
+        velocity_method="measured",
     )
     (fit,) = res.groups
-    assert fit.params == ("mu", "tau_y", "k_h")
     assert fit.values["k_h"] == pytest.approx(k, rel=0.15)
     assert fit.values["mu"] == pytest.approx(mu, rel=0.10)
     rigid = identify_damper(
@@ -250,6 +292,31 @@ def test_fit_of_compliant_data_from_another_valve(kang):
     (row,), (rigid_row,) = res.files, rigid.files
     key = "rms [% of peak], mrshock symmetric"
     assert row[key] < rigid_row[key] and row[key] < row["rms [% of peak], bingham"]
+
+
+def test_default_fit_of_pre_yield_data_from_another_valve(kang):
+    """Data with a pre-yield path (c_pre = 4e4 N s/m) in parallel with exact Bingham slit flow
+    (not Yang's c), behind chamber compliance k_h = 5e6 N/m, with noise: the default symmetric
+    fit (mu, tau_y, k_h, c_pre) recovers c_pre and k_h within 15 % and mu within 10 %, and its
+    error is below that of the fit without c_pre."""
+    mu, k, c_pre = 1.2, 5e6, 4e4
+    tr = _compliant_slit_trace(kang, mu, 4000.0, k, c_pre)
+    res = identify_damper(kang, [tr], bootstrap=0, baselines=False, velocity_method="measured")
+    (fit,) = res.groups
+    assert fit.params == ("mu", "tau_y", "k_h", "c_pre")
+    assert fit.values["c_pre"] == pytest.approx(c_pre, rel=0.15)
+    assert fit.values["k_h"] == pytest.approx(k, rel=0.15)
+    assert fit.values["mu"] == pytest.approx(mu, rel=0.10)
+    without = identify_damper(
+        kang,
+        [tr],
+        ("mu", "tau_y", "k_h"),
+        bootstrap=0,
+        baselines=False,
+        velocity_method="measured",
+    )
+    key = "rms [% of peak], mrshock symmetric"
+    assert res.files[0][key] < without.files[0][key]
 
 
 def test_bingham_baseline_is_least_squares(kang):
@@ -294,7 +361,8 @@ def test_every_measured_file_loads_and_its_quirks_pass():
 
 
 def _fit_measured(pattern, baselines):
-    """The symmetric valve fitted to the measured files, per file, at defaults (mu, tau_y, k_h)."""
+    """The symmetric valve fitted to the measured files, per file, at defaults (mu, tau_y, k_h,
+    c_pre)."""
     from mrshock.analysis import read_trace
 
     traces = [read_trace(f) for f in sorted(DATA.glob(pattern))]
@@ -311,7 +379,8 @@ def _fit_measured(pattern, baselines):
 @needs_data
 def test_measured_damper_symmetric_valve_against_bingham():
     """Done-when of issue 13: per file (grouped by file), the symmetric valve with its own mu,
-    tau_y and chamber stiffness k_h (mu(I): field-dependent viscosity) within 0.5 points of the
+    tau_y, chamber stiffness k_h and pre-yield damping c_pre (mu(I): field-dependent viscosity)
+    within 0.5 points of the
     Bingham baseline's RMS force error in % of peak force on every file, and better over all
     files."""
     res = _fit_measured("*_*A.csv", ("bingham",))
@@ -324,9 +393,9 @@ def test_measured_damper_symmetric_valve_against_bingham():
 @needs_data
 @pytest.mark.xfail(
     strict=True,
-    reason="measured 8.9-18.4 % of peak force (symmetric valve with chamber compliance, mu, tau_y "
-    "and k_h per file; 13.7-20.7 % rigid; 4.6-7.3 % with a Herschel-Bulkley index n too; Spencer's "
-    "model 2.7-4.6 %): the rounded knee and the two-step force reversal of these loops",
+    reason="measured 3.58-4.79 % of peak force (default: symmetric valve with chamber compliance "
+    "and pre-yield damping, mu, tau_y, k_h and c_pre per file; 8.9-18.4 % without c_pre; Spencer's "
+    "model 2.7-4.6 %): the sharp, delayed force reversals and the rest segments (docs/damper_tests.md)",
 )
 def test_raw_files_within_two_percent_of_peak():
     res = _fit_measured("raw_*A.csv", False)

@@ -35,6 +35,17 @@ systems", J. Eng. Mech. 130(9), 1107-1114); Wang and Liao 2011 (Smart Mater. Str
 review it beside Spencer's phenomenological model. As k_h -> infinity it is the rigid valve.
 :func:`compliant_force` integrates it along the measured velocity (:func:`_compliance_kernel`).
 
+Pre-yield flow (``pre_yield_damping=``, the fitted ``c_pre``; not in the paper, either valve, with
+or without compliance): a laminar path in parallel with the MR valve (the fluid's pre-yield creep,
+the piston's clearance or seal bypass) passes the flow of a stroke speed F / c_pre at force F, so
+the valve's speed at force F is v_valve(F) + F / c_pre (:func:`bi_viscous_speed`). Below the
+yield force the damper is then the bi-viscous model's pre-yield dashpot F = c_pre s_dot (Wereley,
+Pang and Kamath 1998, J. Intell. Mater. Syst. Struct. 9(8), 642-649; reviewed in Wang and Liao
+2011), above it the two flows add. In series with the chamber compliance the pre-yield damper is a
+Maxwell element of relaxation time c_pre / k_h: the force reverses after each velocity reversal
+along a steep line offset in velocity, and a damper at rest relaxes instead of holding its last
+force. Without it a rigid Bingham valve below the yield force passes no flow at all.
+
 Baselines fitted to the same samples (:func:`fit_baselines`):
 
 - Bingham: F = c s_dot + F_y sgn(s_dot) (linear least squares).
@@ -268,9 +279,55 @@ def _compliance_kernel(v, dt, forces, speeds, stiffness, substeps, f0, out):
 COMPLIANCE_STEP = 2.5e-4
 
 
-def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
+def bi_viscous_speed(force, valve_speed, pre_yield_damping: float):
+    """Stroke speed [m/s] of a valve with a pre-yield flow path in parallel: s_dot = v_valve(F) +
+    F / c_pre (module docstring, "Pre-yield flow").
+
+    The two paths see the same pressure, P = F / A (Eq 3), and their flows add; the laminar path's
+    flow is linear in P, Q_pre = A^2 P / c_pre. Below the yield force, where the MR valve passes
+    no flow (v_valve = 0), this is the pre-yield branch of the bi-viscous model, F = c_pre s_dot
+    (Wereley, Pang and Kamath 1998, J. Intell. Mater. Syst. Struct. 9(8), 642-649; reviewed in
+    Wang and Liao 2011, Smart Mater. Struct. 20, 023001). Above it the post-yield slope is
+    c c_pre / (c + c_pre) for a valve of slope c, not the bi-viscous model's c: the flows add,
+    the forces do not.
+
+    Parameters
+    ----------
+    force : array_like
+        F [N] (the valve's force table, :func:`valve_force_table`).
+    valve_speed : array_like
+        v_valve(F) [m/s], the MR valve's speed at ``force``.
+    pre_yield_damping : float
+        c_pre [N s/m], the pre-yield path's damping coefficient (positive).
+
+    Returns
+    -------
+    numpy.ndarray
+        s_dot [m/s] at ``force``.
+    """
+    if not (np.isfinite(pre_yield_damping) and pre_yield_damping > 0):
+        raise InputError(
+            "pre_yield_damping", pre_yield_damping, "a positive pre-yield damping c_pre [N*s/m]"
+        )
+    return np.asarray(valve_speed, dtype=float) + np.asarray(force, dtype=float) / pre_yield_damping
+
+
+def valve_with_pre_yield(force_of_velocity, stroke_velocity, pre_yield_damping: float):
+    """Rigid damper force [N] at s_dot [m/s] of the valve ``force_of_velocity`` with the
+    pre-yield path c_pre [N s/m] in parallel: F solving s_dot = v_valve(F) + F / c_pre
+    (:func:`bi_viscous_speed`), exact on the valve's table (:func:`valve_force_table`,
+    piecewise linear between its nodes)."""
+    v = np.asarray(stroke_velocity, dtype=float)
+    forces, speeds = valve_force_table(force_of_velocity, float(np.max(np.abs(v), initial=0.0)))
+    return np.interp(v, bi_viscous_speed(forces, speeds, pre_yield_damping), forces)
+
+
+def compliant_force(
+    force_of_velocity, time, stroke_velocity, stiffness: float, pre_yield_damping=None
+):
     """Damper force [N] with chamber compliance (module docstring): dF/dt = k_h (s_dot -
-    v_valve(F)), F(t_0) = F_valve(s_dot(t_0)).
+    v_valve(F)), F(t_0) = F_valve(s_dot(t_0)); with ``pre_yield_damping`` c_pre [N s/m] the
+    valve's speed is v_valve(F) + F / c_pre (:func:`bi_viscous_speed`).
 
     Parameters
     ----------
@@ -283,6 +340,8 @@ def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
         s_dot [m/s] at ``time``.
     stiffness : float
         k_h = K_eff A^2 / V [N/m], the fluid column's stiffness.
+    pre_yield_damping : float, optional
+        c_pre [N s/m] of a pre-yield flow path in parallel with the valve; default none.
 
     Returns
     -------
@@ -296,6 +355,8 @@ def compliant_force(force_of_velocity, time, stroke_velocity, stiffness: float):
     v = np.ascontiguousarray(stroke_velocity, dtype=float)
     dt = uniform_step(time)
     forces, speeds = valve_force_table(force_of_velocity, float(np.max(np.abs(v))))
+    if pre_yield_damping is not None:
+        speeds = bi_viscous_speed(forces, speeds, pre_yield_damping)
     substeps = max(1, math.ceil(dt / COMPLIANCE_STEP - 1e-9))
     f0 = float(np.interp(v[0], speeds, forces))
     out = np.empty(v.size)
@@ -448,11 +509,13 @@ DAMPER_PARAMETERS = {
     "tau_y": ("Pa", (0.0, 1e6)),
     "n": ("-", (0.1, 2.0)),
     "k_h": ("N/m", (1e3, 1e11)),
+    "c_pre": ("N*s/m", (1e1, 1e10)),
 }
 GROUPINGS = ("current", "file", "none")
 #: Parameters fitted by default per valve. The symmetric valve's include the chamber compliance
-#: k_h: on every one of the 35 measured UTFSM files it lowers the RMS force error (docs/damper_tests.md).
-DEFAULT_PARAMETERS = {"symmetric": ("mu", "tau_y", "k_h"), "paper": ("mu", "tau0")}
+#: k_h and the pre-yield damping c_pre: on every one of the 35 measured UTFSM files each lowers the
+#: RMS force error (docs/damper_tests.md).
+DEFAULT_PARAMETERS = {"symmetric": ("mu", "tau_y", "k_h", "c_pre"), "paper": ("mu", "tau0")}
 
 
 @dataclass(frozen=True)
@@ -514,7 +577,7 @@ class GroupFit(Result):
 
 def parameter_unit(name: str) -> str:
     """The unit of a fitted parameter: :data:`mrshock.identification.PARAMETERS`' (mu, tau0,
-    ...) or :data:`DAMPER_PARAMETERS`' (tau_y, k_h, n)."""
+    ...) or :data:`DAMPER_PARAMETERS`' (tau_y, k_h, c_pre, n)."""
     from ..identification import PARAMETERS
 
     return PARAMETERS[name][1] if name in PARAMETERS else DAMPER_PARAMETERS[name][0]
@@ -557,6 +620,7 @@ class DamperIdentification(Result):
             "valve": self.valve,
             "model": f"{self.valve} valve"
             + (", chamber compliance k_h" if "k_h" in fitted else ", rigid")
+            + (", pre-yield damping c_pre" if "c_pre" in fitted else "")
             + (", Herschel-Bulkley n" if "n" in fitted else ""),
             "fitted": fitted,
             "losses": self.losses,
@@ -625,7 +689,8 @@ class _GroupModel:
 
     ``series`` are the group's tests (dicts with "trace", "v", "mask", "current"); the force is
     that of the masked samples, concatenated. With ``k_h`` fitted, each test is integrated over
-    all its samples (the compliance state needs its history) and then masked.
+    all its samples (the compliance state needs its history) and then masked; with ``c_pre`` the
+    valve has the pre-yield path in parallel (:func:`bi_viscous_speed`).
     """
 
     def __init__(self, design, names, valve, losses, gas_pressure, lo, hi, x_scale, series):
@@ -655,9 +720,15 @@ class _GroupModel:
                 gas_pressure=gas,
             )
 
-        if "k_h" not in vals:
+        c_pre = vals.get("c_pre")
+        if "k_h" not in vals and c_pre is None:
             return force(s["v"][s["mask"]] if masked else s["v"])
-        f = compliant_force(lambda v: force(v, None), s["trace"].time, s["v"], vals["k_h"])
+        if "k_h" in vals:
+            f = compliant_force(
+                lambda v: force(v, None), s["trace"].time, s["v"], vals["k_h"], c_pre
+            )
+        else:
+            f = valve_with_pre_yield(lambda v: force(v, None), s["v"], c_pre)
         if self.gas_pressure is not None:
             f = f + pneumatic_force_eq4(d.geometry.piston_outer_diameter, self.gas_pressure)
         return f[s["mask"]] if masked else f
@@ -710,7 +781,9 @@ def identify_damper(
         with ``valve="symmetric"``, ``tau_y`` (yield stress in the poles at the group's current
         [Pa]) and ``n`` (Herschel-Bulkley flow index [-]); with either valve ``k_h``, the
         chamber compliance's stiffness K_eff A^2 / V [N/m] (:func:`compliant_force`; started at
-        the peak force over 5 % of the stroke amplitude). Each is fitted once per group: with
+        the peak force over 5 % of the stroke amplitude) and ``c_pre``, the pre-yield damping
+        [N s/m] (:func:`bi_viscous_speed`; started at 50 times the peak force over the peak
+        speed). Each is fitted once per group: with
         ``grouping="current"`` mu(I) is the field-dependent plastic viscosity.
     valve : {"symmetric", "paper"}
     grouping : {"current", "file", "none"}
@@ -751,7 +824,7 @@ def identify_damper(
     for p in DEFAULT_PARAMETERS[valve] if params is None else params:
         p = p.strip()
         if p in DAMPER_PARAMETERS:
-            if valve != "symmetric" and p != "k_h":
+            if valve != "symmetric" and p not in ("k_h", "c_pre"):
                 raise InputError("params", p, 'valve="symmetric" (tau_y, n are its parameters)')
             names.append(p)
         else:
@@ -795,6 +868,12 @@ def identify_damper(
             return float(design.yield_stress_at_current(group[0]["current"]))
         if p == "n":
             return 1.0
+        if p == "c_pre":  # a pre-yield slope steep beside the post-yield one
+            return float(
+                np.median(
+                    [50 * np.max(np.abs(s["trace"].force)) / np.max(np.abs(s["v"])) for s in group]
+                )
+            )
         if p == "k_h":  # the force reverses within 5 % of the stroke amplitude
             return float(
                 np.median(
