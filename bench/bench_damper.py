@@ -3,7 +3,8 @@
 - Bouc-Wen / Spencer force along a 10 s, 1 kHz sine: the compiled sub-stepped midpoint kernel
   against scipy's solve_ivp (LSODA, rtol 1e-6) on the same input, measured in the same run.
 - A per-current fit of the symmetric valve (mu, tau_y) to five synthetic 1 kHz tests, with the
-  Bingham baseline: time per file.
+  Bingham baseline: time per file; with chamber compliance (k_h) and with the default (k_h and
+  the pre-yield damping c_pre), as ratios to it.
 
 Run:  .venv/bin/python bench/bench_damper.py
 """
@@ -77,11 +78,26 @@ def main():
     print(f"fit mu, tau_y per current + Bingham, 5 files x 5000 samples: {t_fit:.2f} s")
     print(f"  ({t_fit / len(traces) * 1e3:.0f} ms per file)")
     t_k, _ = best_of(
-        lambda: identify_damper(design, traces, valve="symmetric", bootstrap=0, baselines=False),
+        lambda: identify_damper(
+            design,
+            traces,
+            params=("mu", "tau_y", "k_h"),
+            valve="symmetric",
+            bootstrap=0,
+            baselines=False,
+        ),
         repeat=1,
     )
     print(f"fit mu, tau_y, k_h (chamber compliance) per current: {t_k:.2f} s")
     print(f"  ({t_k / t_fit:.2f} x the rigid valve's fit with its Bingham baseline)")
+    t_d, _ = best_of(
+        lambda: identify_damper(design, traces, valve="symmetric", bootstrap=0, baselines=False),
+        repeat=1,
+    )
+    print(
+        f"fit mu, tau_y, k_h, c_pre (the default: pre-yield damping too) per current: {t_d:.2f} s"
+    )
+    print(f"  ({t_d / t_fit:.2f} x the rigid valve's fit with its Bingham baseline)")
 
 
 if __name__ == "__main__":

@@ -293,10 +293,11 @@ def fit(
             "field_scale [-] (or design paths such as fluid.plastic_viscosity); damper tests "
             "with --valve symmetric also tau_y [Pa] (yield stress in the poles at the group's "
             "current) and n [-] (Herschel-Bulkley flow index), with either valve k_h [N/m] "
-            "(chamber compliance, K_eff A^2 / V); rig fields of the drop simulator "
+            "(chamber compliance, K_eff A^2 / V) and c_pre [N*s/m] (pre-yield damping, a path "
+            "in parallel with the valve); rig fields of the drop simulator "
             "as rig.<field> [SI], e.g. rig.friction [N], rig.charge_pressure [Pa]. Default: "
             "drop tests mu,tau0 and k_oc where the minor loss is >= 10 % of the pressure drop at "
-            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y,k_h)."
+            "the peak speed; damper tests mu,tau0 (--valve symmetric: mu,tau_y,k_h,c_pre)."
         ),
     ] = None,
     out: Annotated[
