@@ -380,10 +380,10 @@ def _fit_measured(pattern, baselines):
 def test_measured_damper_symmetric_valve_against_bingham():
     """Done-when of issue 13: per file (grouped by file), the symmetric valve with its own mu,
     tau_y, chamber stiffness k_h and pre-yield damping c_pre (mu(I): field-dependent viscosity)
-    within 0.5 points of the
-    Bingham baseline's RMS force error in % of peak force on every file, and better over all
-    files."""
+    within 0.5 points of the Bingham baseline's RMS force error in % of peak force on every file,
+    and better over all files; no file's fit has an error finding (each fits with exit 0)."""
     res = _fit_measured("*_*A.csv", ("bingham",))
+    assert not [f for f in res.findings() if f[0] == "error"]  # every file fits (exit 0)
     model = np.array([r["rms [% of peak], mrshock symmetric"] for r in res.files])
     bingham = np.array([r["rms [% of peak], bingham"] for r in res.files])
     assert np.all(model <= bingham + 0.5)

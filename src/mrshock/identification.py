@@ -605,8 +605,12 @@ def fit_findings(key, names, iv, lo, hi, rms, scale, unit, test) -> tuple[list, 
     """
     findings, on_bound = [], []
     for p, x, a, b in zip(names, (iv["values"][p] for p in names), lo, hi):
-        tol = 1e-6 * max(abs(x), abs(a), abs(b) if np.isfinite(b) else 0.0, 1e-12)
+        # scipy's trf keeps an active parameter 1e-10 max(1, |edge|) inside a bound; a zero bound
+        # is judged on the parameter's range (a bound's own scale, not the other bound's: c_pre
+        # of [10, 1e10] N*s/m at 7.6e3 is inside)
+        wide = 1e-6 * max(abs(x), abs(a), abs(b) if np.isfinite(b) else 0.0, 1e-12)
         for edge in (a, b):
+            tol = wide if edge == 0 else 1e-6 * max(1.0, abs(edge))
             if abs(x - edge) <= tol:
                 on_bound.append(p)
                 findings.append(
