@@ -161,10 +161,13 @@ def test_compliance_below_yield_is_a_spring(kang):
     log_k=st.floats(5.0, 7.0),
 )
 def test_compliance_dissipates_and_tends_to_the_rigid_valve(kang, current, amp, freq, log_k):
-    """Over whole cycles of a sine the compliant damper dissipates energy (integral of F dx > 0,
-    a spring in series with a dissipative valve), and its force tends to the rigid valve's as
-    k_h -> infinity (continuity in k_h; away from the reversals, where the rigid Bingham force
-    jumps by twice the yield force within one sample)."""
+    """After the first cycle of a sine the compliant damper dissipates energy: the work
+    integral of F dx less the spring's change of energy (F_end^2 - F_start^2) / (2 k_h) is the
+    valve's integral of F v_valve dt > 0 (a spring in series with a dissipative valve; the work
+    alone can be negative where the spring gives back energy it stored, e.g. below yield), and
+    its force tends to the rigid valve's as k_h -> infinity (continuity in k_h; away from the
+    reversals, where the rigid Bingham force jumps by twice the yield force within one
+    sample)."""
     t = np.arange(0, 3 / freq, 1 / (200 * freq))
     w = 2 * math.pi * freq
     x, v = amp * np.sin(w * t), amp * w * np.cos(w * t)
@@ -174,8 +177,9 @@ def test_compliance_dissipates_and_tends_to_the_rigid_valve(kang, current, amp, 
 
     f = compliant_force(valve, t, v, 10**log_k)
     last = t >= 1 / freq
-    energy = np.sum((0.5 * (f[1:] + f[:-1]) * np.diff(x))[last[1:]])
-    assert energy > 0
+    j = int(np.argmax(last)) - 1  # the first interval ends at the first sample of `last`
+    work = np.sum((0.5 * (f[1:] + f[:-1]) * np.diff(x))[j:])
+    assert work - (f[-1] ** 2 - f[j] ** 2) / (2 * 10**log_k) > 0
     rigid = valve(v)
     stiff = compliant_force(valve, t, v, 1e12)
     away = last & (np.abs(v) > 0.01 * amp * w)
