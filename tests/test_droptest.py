@@ -1104,3 +1104,63 @@ def test_batch_threads_default_to_the_free_cores(monkeypatch):
         assert batch._worker_count(3, 10_000) == 3
     with pytest.raises(InputError, match="workers"):
         batch._worker_count(0, 10_000)
+
+
+def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
+    """Issue 14: the adaptive run's trace rows are evaluated after the steps, all rows at once
+    (numpy's vectorised tanh and powers, then one compiled pass: ``trace_from_states``). Every
+    column equals the per-row scalar evaluation (``state_rates``, ``observed_residual``,
+    ``record_row``, as the rows were written during the steps before) within 1e-13 of the
+    column's largest magnitude, the energy residual within 1e-9 J: at the paper drop's states
+    and at random states across both end stops, tire lift-off, rest and the smoothed jump."""
+    from mrshock._jit import compile_kernel
+    from mrshock.droptest import dynamics as dy
+    from mrshock.droptest.prepare import prepare
+
+    run = prepare(design, rig)
+    names = ["sprung_displacement", "sprung_velocity", "unsprung_displacement"]
+    names += ["unsprung_velocity", "current", "damper_dissipated", "friction_dissipated"]
+    names += ["tire_dissipated", "stop_dissipated"]
+    drop = np.column_stack([paper_drop.column(n) for n in names])
+    rng = np.random.default_rng(14)
+    n = 3000
+    tire = rng.uniform(-0.01, 0.08, n)
+    v_eps = rig.smoothing_velocity
+    vu = rng.choice([0.0, 1.0], n) * rng.uniform(-3.0, 3.0, n)
+    sd = rng.choice([0.0, 1e-3, 1.0], n) * rng.uniform(-30.0, 30.0, n) * v_eps
+    rand = np.column_stack(
+        [
+            rng.uniform(-0.01, rig.stroke_limit + 0.01, n) + tire,
+            vu + sd,
+            tire,
+            vu,
+            rng.uniform(0.0, 1.5, n),
+            rng.uniform(0.0, 1e3, (n, 4)),
+        ]
+    )
+    states = np.ascontiguousarray(np.vstack([drop, rand]))
+    times = np.arange(states.shape[0]) * 2e-4
+    e0 = 1538.0
+
+    def scalar_rows(times, states, prm, k, tau, e0, out):
+        rates = np.empty(dy.N_STATE)
+        obs = np.zeros(1, dy.OBSERVED_DTYPE)
+        for j in range(times.shape[0]):
+            y = states[j]
+            dy.state_rates(y, y[4], prm, k, tau, rates, obs[0])
+            residual, en = dy.observed_residual(y, obs[0], prm, e0)
+            dy.record_row(out, j, times[j], y, y[4], prm, rates, obs[0], en, residual)
+
+    expected = np.empty(states.shape[0], dy.TRACE_DTYPE)
+    compile_kernel(scalar_rows)(times, states, run.prm, run.k, run.tau, e0, expected)
+    for current in (0.0, 1.5):  # the command column; the rows' current is their state's
+        expected["current_command"] = current
+        rows, max_res = dy.trace_from_states(times, states, current, run.prm, run.k, run.tau, e0)
+        for name in dy.TRACE_DTYPE.names:
+            want, got = expected[name], rows[name]
+            assert np.all(np.isfinite(got)), name
+            if name == "energy_residual":
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
+            else:
+                np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.max(np.abs(want)))
+        assert max_res == np.max(np.abs(rows["energy_residual"]))

@@ -40,7 +40,7 @@ import math
 
 import numpy as np
 
-from .._jit import jitable
+from .._jit import compile_kernel, jitable
 from ..valve import damping_force_eq3, pneumatic_force_eq4, valve_point
 
 #: The kernel's parameters: one record (numpy structured scalar, a numba Record in the kernel)
@@ -241,7 +241,17 @@ def tire_force_power_law(deflection, deflection_rate, stiffness, exponent, dampi
     the ground."""
     if deflection <= 0.0:
         return 0.0, 0.0
-    elastic = stiffness * deflection**exponent
+    return tire_force_from_elastic(
+        deflection, deflection_rate, stiffness * deflection**exponent, damping
+    )
+
+
+@jitable
+def tire_force_from_elastic(deflection, deflection_rate, elastic, damping):
+    """:func:`tire_force_power_law` (total, elastic) [N] given its elastic part k d^p [N] (0 off
+    the ground)."""
+    if deflection <= 0.0:
+        return 0.0, 0.0
     total = elastic + damping * deflection_rate
     if total < 0.0:
         total = 0.0
@@ -304,13 +314,6 @@ def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
     flags a collapsed gas volume.
     """
     jump = smoothed_sign(stroke_velocity, prm["smoothing_velocity"])  # tanh(s_dot / v_eps), or sgn
-    dp = 0.0
-    if prm["damper"] > 0.0 and stroke_velocity != 0.0:
-        tau = yield_stress_from_table(
-            current, tau_table, prm["table_current_start"], prm["table_current_step"]
-        )
-        dp = valve_point(stroke_velocity, tau, k)[0] * abs(jump)
-    f_d = damping_force_eq3(prm["strut_inner_diameter"], dp)
     p_abs = gas_pressure_polytropic(
         stroke,
         prm["charge_pressure_absolute"],
@@ -318,6 +321,22 @@ def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
         prm["polytropic_exponent"],
         prm["piston_outer_diameter"],
     )
+    return strut_forces_from(stroke, stroke_velocity, current, jump, p_abs, prm, k, tau_table)
+
+
+@jitable(inline=True)
+def strut_forces_from(stroke, stroke_velocity, current, jump, p_abs, prm, k, tau_table):
+    """:func:`strut_forces` given its transcendental parts: the smoothed jump
+    tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`) and the absolute gas pressure p_abs [Pa]
+    (:func:`gas_pressure_polytropic`), which the trace's rows take from whole-array evaluations
+    (:func:`row_transcendentals`)."""
+    dp = 0.0
+    if prm["damper"] > 0.0 and stroke_velocity != 0.0:
+        tau = yield_stress_from_table(
+            current, tau_table, prm["table_current_start"], prm["table_current_step"]
+        )
+        dp = valve_point(stroke_velocity, tau, k)[0] * abs(jump)
+    f_d = damping_force_eq3(prm["strut_inner_diameter"], dp)
     p_gauge = p_abs - prm["atmospheric_pressure"]
     f_gas = pneumatic_force_eq4(prm["piston_outer_diameter"], p_gauge)
     f_f = prm["friction"] * jump
@@ -340,13 +359,35 @@ def state_rates(y, current_command, prm, k, tau_table, rates, obs):
     ``obs`` (:data:`OBSERVED_DTYPE`: stroke velocity, gauge gas pressure, strut, tire and damping
     force, P1 - P2, gas, friction and stop force). Returns the gauge gas pressure [Pa] (below
     -p_atm: the gas volume collapsed)."""
+    s = y[0] - y[2]
+    jump = smoothed_sign(y[1] - y[3], prm["smoothing_velocity"])
+    p_abs = gas_pressure_polytropic(
+        s,
+        prm["charge_pressure_absolute"],
+        prm["gas_volume"],
+        prm["polytropic_exponent"],
+        prm["piston_outer_diameter"],
+    )
+    tire_elastic = 0.0
+    if y[2] > 0.0:
+        tire_elastic = prm["tire_stiffness"] * y[2] ** prm["tire_exponent"]
+    return state_rates_from(
+        y, current_command, jump, p_abs, tire_elastic, prm, k, tau_table, rates, obs
+    )
+
+
+@jitable(inline=True)
+def state_rates_from(y, current_command, jump, p_abs, tire_elastic, prm, k, tau_table, rates, obs):
+    """:func:`state_rates` given its transcendental parts: the smoothed jump [-], the absolute gas
+    pressure [Pa] (see :func:`strut_forces_from`) and the tire's elastic force k d^p [N] (0 off
+    the ground)."""
     xs, vs, xu, vu, cur = y[0], y[1], y[2], y[3], y[4]
     s = xs - xu
     sd = vs - vu
-    f_d, dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces(s, sd, cur, prm, k, tau_table)
-    f_t, f_t_el = tire_force_power_law(
-        xu, vu, prm["tire_stiffness"], prm["tire_exponent"], prm["tire_damping"]
+    f_d, dp, f_gas, p_gauge, f_f, f_stop, f_stop_el = strut_forces_from(
+        s, sd, cur, jump, p_abs, prm, k, tau_table
     )
+    f_t, f_t_el = tire_force_from_elastic(xu, vu, tire_elastic, prm["tire_damping"])
     f_strut = f_d + f_gas + f_f + f_stop
     a_s = prm["gravity"] * (1.0 - prm["lift_fraction"]) - f_strut / prm["sprung_mass"]
     a_u = prm["gravity"] + (f_strut - f_t) / prm["unsprung_mass"]
@@ -972,40 +1013,16 @@ def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, s
 
 
 @jitable
-def step_rows(
-    trace,
-    row,
-    sample_period,
-    t,
-    h,
-    t_new,
-    y,
-    f0,
-    y1,
-    f1,
-    cmd,
-    prm,
-    k,
-    tau_table,
-    e0,
-    yi,
-    fi,
-    obs,
-    max_res,
-):
-    """Write the trace rows that fall in the step from (t, ``y``, ``f0``) to (t_new, ``y1``,
-    ``f1``): the cubic Hermite interpolant of the step, the forces and energies evaluated at the
-    interpolated state. Returns (the next row, the largest |energy residual| so far)."""
-    n_rows = trace.shape[0]
+def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
+    """Interpolate the states of the trace rows that fall in the step from (t, ``y``, ``f0``) to
+    (t_new, ``y1``, ``f1``) into ``row_states`` (rows x :data:`N_STATE`): the step's cubic
+    Hermite interpolant. Returns the next row. (The rows' forces and energies are evaluated
+    afterwards, all rows at once: :func:`trace_from_states`.)"""
+    n_rows = row_states.shape[0]
     while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
-        tr = row * sample_period
-        hermite(y, f0, y1, f1, h, (tr - t) / h, yi)
-        state_rates(yi, cmd, prm, k, tau_table, fi, obs)
-        residual, en = observed_residual(yi, obs, prm, e0)
-        max_res = max(max_res, abs(residual))
-        record_row(trace, row, tr, yi, cmd, prm, fi, obs, en, residual)
+        hermite(y, f0, y1, f1, h, (row * sample_period - t) / h, row_states[row])
         row += 1
-    return row, max_res
+    return row
 
 
 @jitable
@@ -1022,7 +1039,7 @@ def integrate_adaptive(
     k,
     tau_table,
     cmd,
-    trace,
+    row_states,
     summary,
 ):
     """Integrate one drop at constant current command ``cmd`` by Dormand-Prince RK5(4) with error
@@ -1033,10 +1050,11 @@ def integrate_adaptive(
 
     Peaks and energies are observed at every accepted step, and a peak between steps (the
     bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
-    (:func:`peaks_between_steps`); trace rows, every ``sample_period``
-    from t = 0, are the cubic Hermite interpolant of the step's end states and rates (the output
-    sampling does not set the step), with the forces evaluated at the interpolated state.
-    Returns the number of trace rows written.
+    (:func:`peaks_between_steps`). The trace rows' states, every ``sample_period`` from t = 0,
+    are the cubic Hermite interpolant of the step's end states and rates (the output sampling
+    does not set the step), written into ``row_states`` (rows x :data:`N_STATE`; no rows: no
+    trace); their forces and energies are evaluated afterwards (:func:`trace_from_states`).
+    Returns the number of rows written.
     """
     y = np.empty(N_STATE)
     y_new = np.empty(N_STATE)
@@ -1068,15 +1086,15 @@ def integrate_adaptive(
     scale[4] = max(prm["current_max"], 1e-3)
     state_rates(y, cmd, prm, k, tau_table, stages[0], obs[i_now])
     status = observe(y, obs[i_now], prm, summary)
-    n_rows = trace.shape[0]
+    n_rows = row_states.shape[0]
     row = 0
     max_res = 0.0
     t = 0.0
     h = min(h0, h_max)
     steps = 0
     if status == STATUS_OK and n_rows > 0:
-        residual, en = energy_residual(y, prm, e0)
-        record_row(trace, 0, 0.0, y, cmd, prm, stages[0], obs[i_now], en, residual)
+        for j in range(N_STATE):
+            row_states[0, j] = y[j]
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
@@ -1099,26 +1117,8 @@ def integrate_adaptive(
             continue
         t_new = t + h if duration - t - h > 1e-12 * duration else duration
         if row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
-            row, max_res = step_rows(
-                trace,
-                row,
-                sample_period,
-                t,
-                h,
-                t_new,
-                y,
-                stages[0],
-                y_new,
-                stages[6],
-                cmd,
-                prm,
-                k,
-                tau_table,
-                e0,
-                yi,
-                fi,
-                obs[0],
-                max_res,
+            row = step_rows(
+                row_states, row, sample_period, t, h, t_new, y, stages[0], y_new, stages[6]
             )
         first_open = summary["first_compression_done"] == 0.0
         status = observe(y_new, obs[i_new], prm, summary)
@@ -1147,7 +1147,7 @@ def integrate_adaptive(
         t = t_new
         steps += 1
         if steps % energy_every == 0:
-            residual, en = observed_residual(y, obs[i_now], prm, e0)
+            residual, _en = observed_residual(y, obs[i_now], prm, e0)
             if not math.isfinite(residual):
                 status = STATUS_NONFINITE
             max_res = max(max_res, abs(residual))
@@ -1202,10 +1202,11 @@ def run_adaptive(
     k,
     tau_table,
     cmd,
-    trace,
+    row_states,
     summary,
 ):
-    """Kernel: one drop at constant current by the adaptive Dormand-Prince step."""
+    """Kernel: one drop at constant current by the adaptive Dormand-Prince step; the trace rows'
+    states into ``row_states`` (see :func:`integrate_adaptive`)."""
     return integrate_adaptive(
         y0,
         duration,
@@ -1219,7 +1220,7 @@ def run_adaptive(
         k,
         tau_table,
         cmd,
-        trace,
+        row_states,
         summary,
     )
 
@@ -1229,7 +1230,7 @@ def run_batch_adaptive(
 ):
     """Kernel: many drops at constant currents (rows of ``y0s``, ``prms``, ``cmds``) by the
     adaptive Dormand-Prince step, summaries only."""
-    empty = np.empty(0, TRACE_DTYPE)
+    empty = np.empty((0, N_STATE))
     for j in range(y0s.shape[0]):
         integrate_adaptive(
             y0s[j],
@@ -1282,16 +1283,67 @@ def rates_vector(y, current_command, prm, k, tau_table, out):
     return state_rates(y, current_command, prm, k, tau_table, out, obs[0])
 
 
-def observe_rows(times, states, command, prm, k, tau_table, out):
-    """Kernel: trace rows (layout of :func:`record_row`) at given states (reference solver)."""
-    e0 = np.sum(
-        np.array(mechanical_energy(states[0, 0], states[0, 1], states[0, 2], states[0, 3], prm))
-    )
+def rows_at_states(
+    times, states, command, jumps, gas_abs, tire_elastic, prm, k, tau_table, e0, out
+):
+    """Kernel: the trace rows ``out`` (:data:`TRACE_DTYPE`, :func:`record_row`) at the states
+    ``states`` (rows x :data:`N_STATE`) at ``times`` [s], given each row's transcendental parts
+    (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J]. Returns the largest
+    |energy residual| [J] of the rows."""
     rates = np.empty(N_STATE)
     obs = np.zeros(1, OBSERVED_DTYPE)
+    max_res = 0.0
     for j in range(times.shape[0]):
         y = states[j]
-        state_rates(y, command, prm, k, tau_table, rates, obs[0])
-        en = mechanical_energy(y[0], y[1], y[2], y[3], prm)
-        residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
+        state_rates_from(
+            y, command, jumps[j], gas_abs[j], tire_elastic[j], prm, k, tau_table, rates, obs[0]
+        )
+        residual, en = observed_residual(y, obs[0], prm, e0)
+        max_res = max(max_res, abs(residual))
         record_row(out, j, times[j], y, command, prm, rates, obs[0], en, residual)
+    return max_res
+
+
+def row_transcendentals(states, prm):
+    """The transcendental parts of the forces at many states (rows x :data:`N_STATE`), as whole
+    arrays (numpy's vectorised tanh and power, a few ns per row where the scalar calls cost about
+    20 ns each): the smoothed jump tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`), the absolute
+    gas pressure [Pa] (:func:`gas_pressure_polytropic`, -1 where the gas volume collapsed) and the
+    tire's elastic force k d^p [N] (0 off the ground). They equal the scalar forms to a few
+    ulps (``test_trace_rows_equal_the_scalar_rates``)."""
+    xs, vs, xu, vu = states[:, 0], states[:, 1], states[:, 2], states[:, 3]
+    sd = vs - vu
+    scale = float(prm["smoothing_velocity"])
+    if scale > 0.0:
+        jump = np.where(np.abs(sd) > 20.0 * scale, np.sign(sd), np.tanh(sd / scale))
+    else:
+        jump = np.sign(sd)
+    d2 = float(prm["piston_outer_diameter"])
+    volume = float(prm["gas_volume"])
+    v = volume - math.pi / 4.0 * d2 * d2 * (xs - xu)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.power(volume / v, float(prm["polytropic_exponent"]))
+    gas = np.where(v > 0.0, float(prm["charge_pressure_absolute"]) * ratio, -1.0)
+    on = xu > 0.0
+    tire = np.where(
+        on,
+        float(prm["tire_stiffness"]) * np.power(np.where(on, xu, 0.0), float(prm["tire_exponent"])),
+        0.0,
+    )
+    return jump, gas, tire
+
+
+def trace_from_states(times, states, command, prm, k, tau_table, e0):
+    """The trace (:data:`TRACE_DTYPE` rows) at the states ``states`` (rows x :data:`N_STATE`) at
+    ``times`` [s] at the current command ``command`` [A] (constant), energy residuals from the
+    touchdown energy ``e0`` [J]: the transcendental parts as whole arrays
+    (:func:`row_transcendentals`), then one compiled pass (:func:`rows_at_states`). Returns
+    (trace, largest |energy residual| [J] of its rows)."""
+    out = np.empty(times.shape[0], TRACE_DTYPE)
+    if times.shape[0] == 0:
+        return out, 0.0
+    jump, gas, tire = row_transcendentals(states, prm)
+    max_res = compile_kernel(rows_at_states)(
+        times, states, command, jump, gas, tire, prm, k, tau_table, e0, out
+    )
+    return out, float(max_res)

@@ -64,9 +64,9 @@ def simulate_drop_reference(
     n = round(duration * sample_rate) + 1
     t_eval = np.linspace(0.0, duration, n)
     sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
-    rows = np.zeros(sol.t.size, dy.TRACE_DTYPE)
-    compile_kernel(dy.observe_rows)(
-        sol.t, np.ascontiguousarray(sol.y.T), float(current), prm, k, tau, rows
+    e0 = float(sum(dy.mechanical_energy(y0[0], y0[1], y0[2], y0[3], prm)))
+    rows, _ = dy.trace_from_states(
+        sol.t, np.ascontiguousarray(sol.y.T), float(current), prm, k, tau, e0
     )
     df = pd.DataFrame(
         rows.view(np.float64).reshape(sol.t.size, dy.N_TRACE),

@@ -197,7 +197,7 @@ def simulate_drop(
         # the explicit step's stability bounds the adaptive one too: refuse the same rigs
         check_run_size(design, rig, losses, dt_target, duration, sample_rate)
         n_rows = math.floor(duration * sample_rate * (1.0 + 1e-12)) + 1
-        trace = np.empty(n_rows, dy.TRACE_DTYPE)  # the kernel writes rows[:returned]
+        states = np.empty((n_rows, dy.N_STATE))  # the kernel writes states[:returned]
         rows = compile_kernel(dy.run_adaptive)(
             y0,
             duration,
@@ -210,9 +210,19 @@ def simulate_drop(
             k,
             tau,
             i0,
-            trace,
+            states,
             sv,
         )
+        trace, max_res = dy.trace_from_states(
+            np.arange(rows) * (1.0 / sample_rate),
+            states[:rows],
+            i0,
+            prm,
+            k,
+            tau,
+            float(sv["touchdown_energy"]),
+        )
+        sv["max_energy_residual"] = max(float(sv["max_energy_residual"]), max_res)
         dt = float(sv["end_time"] / max(sv["steps"], 1.0))
     else:
         dt = float(sample_divisor(dt_target, sample_rate))
