@@ -438,7 +438,7 @@ def mechanical_energy(xs, vs, xu, vu, prm):
     return energies_with(xs, vs, xu, vu, gas, tire, prm)
 
 
-@jitable
+@jitable(inline=True)
 def observed_energy(y, obs, prm):
     """:func:`mechanical_energy` at state ``y`` from what :func:`state_rates` observed there
     (``obs``), without recomputing the powers: the gas work (p V - p_0 V_0) / (n - 1) - p_atm A_2 s
@@ -459,7 +459,7 @@ def observed_energy(y, obs, prm):
     return energies_with(y[0], y[1], y[2], y[3], gas, tire, prm)
 
 
-@jitable
+@jitable(inline=True)
 def energies_with(xs, vs, xu, vu, gas, tire, prm):
     """(kinetic, potential, gas, tire, stop) energies [J] given the gas and tire energies."""
     s = xs - xu
@@ -660,13 +660,13 @@ def energy_residual(y, prm, e0):
     return residual_of(y, mechanical_energy(y[0], y[1], y[2], y[3], prm), e0)
 
 
-@jitable
+@jitable(inline=True)
 def observed_residual(y, obs, prm, e0):
     """:func:`energy_residual` at y from its :func:`state_rates` observations (:func:`observed_energy`)."""
     return residual_of(y, observed_energy(y, obs, prm), e0)
 
 
-@jitable
+@jitable(inline=True)
 def residual_of(y, en, e0):
     """(E_0 - the mechanical energies ``en`` - the dissipated energies of ``y`` [J], ``en``)."""
     residual = e0 - (en[0] + en[1] + en[2] + en[3] + en[4]) - (y[5] + y[6] + y[7] + y[8])
@@ -861,13 +861,21 @@ def dp_attempt(y, h, cmd, prm, k, tau_table, stages, ys, y_new, scale, rtol, obs
     return err
 
 
-@jitable
-def hermite(y, f0, y1, f1, h, theta, out):
-    """Cubic Hermite interpolation at t + theta h between the step's end states and rates."""
+@jitable(inline=True)
+def hermite_weights(theta):
+    """The cubic Hermite basis at theta in [0, 1]: the weights (h00, h10, h01, h11) of the start
+    value, start slope times h, end value and end slope times h."""
     h00 = (1.0 + 2.0 * theta) * (1.0 - theta) ** 2
     h10 = theta * (1.0 - theta) ** 2
     h01 = theta * theta * (3.0 - 2.0 * theta)
     h11 = theta * theta * (theta - 1.0)
+    return h00, h10, h01, h11
+
+
+@jitable
+def hermite(y, f0, y1, f1, h, theta, out):
+    """Cubic Hermite interpolation at t + theta h between the step's end states and rates."""
+    h00, h10, h01, h11 = hermite_weights(theta)
     for j in range(N_STATE):
         out[j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
 
@@ -1020,7 +1028,9 @@ def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
     afterwards, all rows at once: :func:`trace_from_states`.)"""
     n_rows = row_states.shape[0]
     while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
-        hermite(y, f0, y1, f1, h, (row * sample_period - t) / h, row_states[row])
+        h00, h10, h01, h11 = hermite_weights((row * sample_period - t) / h)
+        for j in range(N_STATE):  # element by element: a row view per row cost 15 ns
+            row_states[row, j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
         row += 1
     return row
 
