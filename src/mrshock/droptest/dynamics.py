@@ -1301,16 +1301,19 @@ def rows_at_states(
     (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J]. Returns the largest
     |energy residual| [J] of the rows."""
     rates = np.empty(N_STATE)
-    obs = np.zeros(1, OBSERVED_DTYPE)
+    y = np.empty(N_STATE)
+    observed = np.zeros(1, OBSERVED_DTYPE)
+    obs = observed[0]
     max_res = 0.0
     for j in range(times.shape[0]):
-        y = states[j]
+        for i in range(N_STATE):  # a copy: a row view per row costs more
+            y[i] = states[j, i]
         state_rates_from(
-            y, command, jumps[j], gas_abs[j], tire_elastic[j], prm, k, tau_table, rates, obs[0]
+            y, command, jumps[j], gas_abs[j], tire_elastic[j], prm, k, tau_table, rates, obs
         )
-        residual, en = observed_residual(y, obs[0], prm, e0)
+        residual, en = observed_residual(y, obs, prm, e0)
         max_res = max(max_res, abs(residual))
-        record_row(out, j, times[j], y, command, prm, rates, obs[0], en, residual)
+        record_row(out, j, times[j], y, command, prm, rates, obs, en, residual)
     return max_res
 
 
@@ -1325,21 +1328,19 @@ def row_transcendentals(states, prm):
     sd = vs - vu
     scale = float(prm["smoothing_velocity"])
     if scale > 0.0:
-        jump = np.where(np.abs(sd) > 20.0 * scale, np.sign(sd), np.tanh(sd / scale))
+        jump = np.where(np.abs(sd) > 20.0 * scale, np.copysign(1.0, sd), np.tanh(sd / scale))
     else:
         jump = np.sign(sd)
     d2 = float(prm["piston_outer_diameter"])
     volume = float(prm["gas_volume"])
     v = volume - math.pi / 4.0 * d2 * d2 * (xs - xu)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = np.power(volume / v, float(prm["polytropic_exponent"]))
-    gas = np.where(v > 0.0, float(prm["charge_pressure_absolute"]) * ratio, -1.0)
-    on = xu > 0.0
-    tire = np.where(
-        on,
-        float(prm["tire_stiffness"]) * np.power(np.where(on, xu, 0.0), float(prm["tire_exponent"])),
-        0.0,
+    ok = v > 0.0
+    ratio = np.power(volume / np.where(ok, v, volume), float(prm["polytropic_exponent"]))
+    gas = np.where(ok, float(prm["charge_pressure_absolute"]) * ratio, -1.0)
+    elastic = float(prm["tire_stiffness"]) * np.power(
+        np.maximum(xu, 0.0), float(prm["tire_exponent"])
     )
+    tire = np.where(xu > 0.0, elastic, 0.0)
     return jump, gas, tire
 
 
