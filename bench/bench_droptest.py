@@ -79,7 +79,7 @@ def kernel_alone(design, rig, sink_speed):
     run = pp.prepare(design, rig)
     y0 = pp.initial_state(run.top_out, sink_speed, 0.0)
     kernel = compile_kernel(dy.run_adaptive)
-    trace = np.empty((0, dy.N_STATE))
+    trace = np.empty((dy.N_STATE, 0))
 
     def call():
         summary = np.zeros(1, dy.SUMMARY_DTYPE)[0]

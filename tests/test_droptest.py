@@ -1138,29 +1138,31 @@ def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
             rng.uniform(0.0, 1e3, (n, 4)),
         ]
     )
-    states = np.ascontiguousarray(np.vstack([drop, rand]))
-    times = np.arange(states.shape[0]) * 2e-4
+    states = np.ascontiguousarray(np.vstack([drop, rand]).T)
+    times = np.arange(states.shape[1]) * 2e-4
     e0 = 1538.0
 
     def scalar_rows(times, states, prm, k, tau, e0, out):
         rates = np.empty(dy.N_STATE)
         obs = np.zeros(1, dy.OBSERVED_DTYPE)
+        y = np.empty(dy.N_STATE)
         for j in range(times.shape[0]):
-            y = states[j]
+            y[:] = states[:, j]
             dy.state_rates(y, y[4], prm, k, tau, rates, obs[0])
             residual, en = dy.observed_residual(y, obs[0], prm, e0)
             dy.record_row(out, j, times[j], y, y[4], prm, rates, obs[0], en, residual)
 
-    expected = np.empty(states.shape[0], dy.TRACE_DTYPE)
+    expected = np.empty((dy.N_TRACE, times.size))
     compile_kernel(scalar_rows)(times, states, run.prm, run.k, run.tau, e0, expected)
+    command = [name for name, _ in dy.TRACE_COLUMNS].index("current_command")
     for current in (0.0, 1.5):  # the command column; the rows' current is their state's
-        expected["current_command"] = current
+        expected[command] = current
         rows, max_res = dy.trace_from_states(times, states, current, run.prm, run.k, run.tau, e0)
-        for name in dy.TRACE_DTYPE.names:
-            want, got = expected[name], rows[name]
+        for c, (name, _unit) in enumerate(dy.TRACE_COLUMNS):
+            want, got = expected[c], rows[c]
             assert np.all(np.isfinite(got)), name
             if name == "energy_residual":
                 np.testing.assert_allclose(got, want, rtol=0, atol=1e-9)
             else:
                 np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.max(np.abs(want)))
-        assert max_res == np.max(np.abs(rows["energy_residual"]))
+        assert max_res == np.max(np.abs(rows[-1]))

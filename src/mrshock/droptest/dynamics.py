@@ -40,7 +40,7 @@ import math
 
 import numpy as np
 
-from .._jit import compile_kernel, jitable
+from .._jit import compile_kernel, jitable, maximum, select
 from ..valve import damping_force_eq3, pneumatic_force_eq4, valve_point
 
 #: The kernel's parameters: one record (numpy structured scalar, a numba Record in the kernel)
@@ -98,8 +98,9 @@ OBSERVED_FIELDS = (
 )
 OBSERVED_DTYPE = np.dtype([(name, np.float64) for name, _ in OBSERVED_FIELDS])
 
-#: The trace: one record per row (numpy structured array) with these fields: name, unit.
-#: Written by :func:`record_row`; the DataFrame headers are ``"name [unit]"``.
+#: The trace's columns: name, unit. The kernels write the trace as an array of N_TRACE x rows
+#: (:func:`store_row`, a row of it per column, in this order); the DataFrame headers are
+#: ``"name [unit]"``.
 TRACE_COLUMNS = (
     ("time", "s"),
     ("sprung_displacement", "m"),
@@ -135,8 +136,6 @@ TRACE_COLUMNS = (
     ("energy_residual", "J"),
 )
 
-
-TRACE_DTYPE = np.dtype([(name, np.float64) for name, _ in TRACE_COLUMNS])
 N_TRACE = len(TRACE_COLUMNS)
 
 #: The run's summary: one record (peaks, first-compression works, energies, status, and the
@@ -250,12 +249,9 @@ def tire_force_power_law(deflection, deflection_rate, stiffness, exponent, dampi
 def tire_force_from_elastic(deflection, deflection_rate, elastic, damping):
     """:func:`tire_force_power_law` (total, elastic) [N] given its elastic part k d^p [N] (0 off
     the ground)."""
-    if deflection <= 0.0:
-        return 0.0, 0.0
-    total = elastic + damping * deflection_rate
-    if total < 0.0:
-        total = 0.0
-    return total, elastic
+    on = deflection > 0.0  # branchless (selects), so that the trace's row loop vectorises
+    total = maximum(elastic + damping * deflection_rate, 0.0)
+    return select(on, total, 0.0), select(on, elastic, 0.0)
 
 
 @jitable
@@ -264,14 +260,12 @@ def hunt_crossley_force(penetration, penetration_rate, stiffness, damping):
     linear spring: F = k delta + lambda delta delta_dot for delta > 0, never negative (a contact
     pushes, never pulls), 0 off contact. k [N/m], lambda [N s/m^2]; the damping scales with the
     penetration, so the force starts from zero at contact, and a mass bouncing off it keeps the
-    restitution e = 1 - (2/3) lambda v / k at small damping."""
-    if penetration <= 0.0:
-        return 0.0, 0.0
+    restitution e = 1 - (2/3) lambda v / k at small damping. Branchless (selects), so that the
+    trace's row loop vectorises."""
+    on = penetration > 0.0
     elastic = stiffness * penetration
-    total = elastic + damping * penetration * penetration_rate
-    if total < 0.0:
-        total = 0.0
-    return total, elastic
+    total = maximum(elastic + damping * penetration * penetration_rate, 0.0)
+    return select(on, total, 0.0), select(on, elastic, 0.0)
 
 
 @jitable
@@ -281,13 +275,13 @@ def end_stop_force(
     """End-stop force [N] (total, elastic), positive pushing the masses apart: Hunt-Crossley
     contacts (:func:`hunt_crossley_force`), the rebound snubber (k_t, lambda_t) below s = 0
     (full extension, delta = -s) and the bottom stop (k, lambda) above the stroke limit
-    (delta = s - s_lim)."""
-    if stroke < 0.0:
-        total, elastic = hunt_crossley_force(-stroke, -stroke_velocity, top_stiffness, top_damping)
-        return -total, -elastic
-    if stroke > stroke_limit:
-        return hunt_crossley_force(stroke - stroke_limit, stroke_velocity, stiffness, damping)
-    return 0.0, 0.0
+    (delta = s - s_lim). Branchless: each contact is zero off it, so their difference is the one
+    in contact."""
+    top, top_elastic = hunt_crossley_force(-stroke, -stroke_velocity, top_stiffness, top_damping)
+    bottom, bottom_elastic = hunt_crossley_force(
+        stroke - stroke_limit, stroke_velocity, stiffness, damping
+    )
+    return bottom - top, bottom_elastic - top_elastic
 
 
 @jitable
@@ -328,28 +322,79 @@ def strut_forces(stroke, stroke_velocity, current, prm, k, tau_table):
 def strut_forces_from(stroke, stroke_velocity, current, jump, p_abs, prm, k, tau_table):
     """:func:`strut_forces` given its transcendental parts: the smoothed jump
     tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`) and the absolute gas pressure p_abs [Pa]
-    (:func:`gas_pressure_polytropic`), which the trace's rows take from whole-array evaluations
-    (:func:`row_transcendentals`)."""
-    dp = 0.0
-    if prm["damper"] > 0.0 and stroke_velocity != 0.0:
-        tau = yield_stress_from_table(
-            current, tau_table, prm["table_current_start"], prm["table_current_step"]
-        )
-        dp = valve_point(stroke_velocity, tau, k)[0] * abs(jump)
-    f_d = damping_force_eq3(prm["strut_inner_diameter"], dp)
-    p_gauge = p_abs - prm["atmospheric_pressure"]
-    f_gas = pneumatic_force_eq4(prm["piston_outer_diameter"], p_gauge)
-    f_f = prm["friction"] * jump
-    f_stop, f_stop_el = end_stop_force(
+    (:func:`gas_pressure_polytropic`)."""
+    tau = yield_stress_from_table(
+        current, tau_table, prm["table_current_start"], prm["table_current_step"]
+    )
+    return strut_forces_at(
         stroke,
         stroke_velocity,
+        tau,
+        jump,
+        p_abs,
+        prm["damper"],
+        prm["strut_inner_diameter"],
+        prm["piston_outer_diameter"],
+        prm["atmospheric_pressure"],
+        prm["friction"],
         prm["stroke_limit"],
         prm["stop_stiffness"],
         prm["stop_damping"],
         prm["top_stop_stiffness"],
         prm["top_stop_damping"],
+        k,
+    )
+
+
+@jitable(inline=True)
+def strut_forces_at(
+    stroke,
+    stroke_velocity,
+    tau,
+    jump,
+    p_abs,
+    damper,
+    d1,
+    d2,
+    p_atm,
+    friction,
+    stroke_limit,
+    stop_stiffness,
+    stop_damping,
+    top_stiffness,
+    top_damping,
+    k,
+):
+    """The strut force components of :func:`strut_forces` from plain numbers: yield stress tau
+    [Pa], jump [-], absolute gas pressure [Pa], damper flag (0: none), D_1, D_2 [m], p_atm [Pa],
+    friction F_c [N], stroke limit [m], end stops (N/m, N s/m^2). Branchless (the valve is
+    evaluated at 1 m/s where s_dot = 0 and its value dropped), so that the trace's row loop,
+    which passes the parameters as local numbers, vectorises."""
+    moving = stroke_velocity != 0.0
+    dp = valve_point(select(moving, stroke_velocity, 1.0), tau, k)[0] * abs(jump)
+    dp = select(moving & (damper > 0.0), dp, 0.0)
+    f_d = damping_force_eq3(d1, dp)
+    p_gauge = p_abs - p_atm
+    f_gas = pneumatic_force_eq4(d2, p_gauge)
+    f_f = friction * jump
+    f_stop, f_stop_el = end_stop_force(
+        stroke,
+        stroke_velocity,
+        stroke_limit,
+        stop_stiffness,
+        stop_damping,
+        top_stiffness,
+        top_damping,
     )
     return f_d, dp, f_gas, p_gauge, f_f, f_stop, f_stop_el
+
+
+@jitable(inline=True)
+def accelerations(f_strut, f_tire, sprung_mass, unsprung_mass, gravity, lift_fraction):
+    """(a_s, a_u) [m/s^2] of the two masses (downward positive) from the strut and tire forces."""
+    a_s = gravity * (1.0 - lift_fraction) - f_strut / sprung_mass
+    a_u = gravity + (f_strut - f_tire) / unsprung_mass
+    return a_s, a_u
 
 
 @jitable
@@ -389,8 +434,9 @@ def state_rates_from(y, current_command, jump, p_abs, tire_elastic, prm, k, tau_
     )
     f_t, f_t_el = tire_force_from_elastic(xu, vu, tire_elastic, prm["tire_damping"])
     f_strut = f_d + f_gas + f_f + f_stop
-    a_s = prm["gravity"] * (1.0 - prm["lift_fraction"]) - f_strut / prm["sprung_mass"]
-    a_u = prm["gravity"] + (f_strut - f_t) / prm["unsprung_mass"]
+    a_s, a_u = accelerations(
+        f_strut, f_t, prm["sprung_mass"], prm["unsprung_mass"], prm["gravity"], prm["lift_fraction"]
+    )
     di = 0.0
     if prm["coil_time_constant"] > 0.0:
         di = (current_command - cur) / prm["coil_time_constant"]
@@ -444,35 +490,70 @@ def observed_energy(y, obs, prm):
     (``obs``), without recomputing the powers: the gas work (p V - p_0 V_0) / (n - 1) - p_atm A_2 s
     of the polytropic from the gas pressure, the tire's k d^(p+1) / (p + 1) = F_el d / (p + 1)
     from its elastic force."""
-    s = y[0] - y[2]
     n = prm["polytropic_exponent"]
     if abs(n - 1.0) < 1e-12:
         return mechanical_energy(y[0], y[1], y[2], y[3], prm)
-    area = math.pi / 4.0 * prm["piston_outer_diameter"] * prm["piston_outer_diameter"]
-    p_atm = prm["atmospheric_pressure"]
-    v0 = prm["gas_volume"]
-    p_v = (obs["gas_pressure"] + p_atm) * (v0 - area * s)
-    gas = (p_v - prm["charge_pressure_absolute"] * v0) / (n - 1.0) - p_atm * area * s
-    tire = 0.0
-    if y[2] > 0.0:
-        tire = obs["tire_elastic_force"] * y[2] / (prm["tire_exponent"] + 1.0)
+    gas, tire = observed_gas_tire_energy(
+        y[0] - y[2],
+        y[2],
+        obs["gas_pressure"],
+        obs["tire_elastic_force"],
+        n,
+        prm["piston_outer_diameter"],
+        prm["atmospheric_pressure"],
+        prm["gas_volume"],
+        prm["charge_pressure_absolute"],
+        prm["tire_exponent"],
+    )
     return energies_with(y[0], y[1], y[2], y[3], gas, tire, prm)
+
+
+@jitable(inline=True)
+def observed_gas_tire_energy(
+    stroke, deflection, p_gauge, tire_elastic, n, d2, p_atm, v0, p0, tire_exponent
+):
+    """(gas, tire) energies [J] of :func:`observed_energy` from plain numbers (polytropic
+    exponent n != 1): the gas work (p V - p_0 V_0) / (n - 1) - p_atm A_2 s from the gauge pressure
+    [Pa], the tire's F_el d / (p + 1) from its elastic force [N]. Branchless."""
+    area = math.pi / 4.0 * d2 * d2
+    p_v = (p_gauge + p_atm) * (v0 - area * stroke)
+    gas = (p_v - p0 * v0) / (n - 1.0) - p_atm * area * stroke
+    tire = select(deflection > 0.0, tire_elastic * deflection / (tire_exponent + 1.0), 0.0)
+    return gas, tire
 
 
 @jitable(inline=True)
 def energies_with(xs, vs, xu, vu, gas, tire, prm):
     """(kinetic, potential, gas, tire, stop) energies [J] given the gas and tire energies."""
-    s = xs - xu
-    kin = 0.5 * prm["sprung_mass"] * vs * vs + 0.5 * prm["unsprung_mass"] * vu * vu
-    pot = (
-        -prm["sprung_mass"] * prm["gravity"] * (1.0 - prm["lift_fraction"]) * xs
-        - prm["unsprung_mass"] * prm["gravity"] * xu
+    return energies_from(
+        xs,
+        vs,
+        xu,
+        vu,
+        gas,
+        tire,
+        prm["sprung_mass"],
+        prm["unsprung_mass"],
+        prm["gravity"],
+        prm["lift_fraction"],
+        prm["top_stop_stiffness"],
+        prm["stop_stiffness"],
+        prm["stroke_limit"],
     )
-    stop = 0.0
-    if s < 0.0:
-        stop = 0.5 * prm["top_stop_stiffness"] * s * s
-    elif s > prm["stroke_limit"]:
-        stop = 0.5 * prm["stop_stiffness"] * (s - prm["stroke_limit"]) ** 2
+
+
+@jitable(inline=True)
+def energies_from(xs, vs, xu, vu, gas, tire, m_s, m_u, gravity, lift, k_top, k_stop, limit):
+    """:func:`energies_with` from plain numbers (masses [kg], g [m/s^2], lift fraction [-], end
+    stop stiffnesses [N/m], stroke limit [m]). Branchless."""
+    s = xs - xu
+    kin = 0.5 * m_s * vs * vs + 0.5 * m_u * vu * vu
+    pot = -m_s * gravity * (1.0 - lift) * xs - m_u * gravity * xu
+    stop = select(
+        s < 0.0,
+        0.5 * k_top * s * s,
+        select(s > limit, 0.5 * k_stop * (s - limit) * (s - limit), 0.0),
+    )
     return kin, pot, gas, tire, stop
 
 
@@ -530,44 +611,109 @@ def current_command(kind, cparams, t_table, i_table, t, xs, vs, xu, vu, prm, k, 
 
 @jitable
 def record_row(out, row, t, y, cmd, prm, rates, obs, energies, residual):
-    """Write row ``row`` of the trace ``out`` (:data:`TRACE_DTYPE`) from the state ``y``, its
-    :func:`state_rates` ``rates`` and ``obs`` and :func:`mechanical_energy` ``energies``."""
-    xs, vs, xu, vu = y[0], y[1], y[2], y[3]
+    """Write row ``row`` of the trace ``out`` (:data:`N_TRACE` x rows, :func:`store_row`) from the
+    state ``y``, its :func:`state_rates` ``rates`` and ``obs`` and :func:`mechanical_energy`
+    ``energies``."""
     kin, pot, gas, tire, stop = energies
-    p_gauge, dp = obs["gas_pressure"], obs["pressure_drop"]
-    rec = out[row]
-    rec["time"] = t
-    rec["sprung_displacement"] = xs
-    rec["unsprung_displacement"] = xu
-    rec["stroke"] = xs - xu
-    rec["sprung_velocity"] = vs
-    rec["unsprung_velocity"] = vu
-    rec["stroke_velocity"] = vs - vu
-    rec["sprung_acceleration"] = rates[1]
-    rec["unsprung_acceleration"] = rates[3]
-    rec["tire_deflection"] = xu if xu > 0.0 else 0.0
-    rec["strut_force"] = obs["strut_force"]
-    rec["damping_force"] = obs["damping_force"]
-    rec["gas_force"] = obs["gas_force"]
-    rec["friction_force"] = obs["friction_force"]
-    rec["stop_force"] = obs["stop_force"]
-    rec["tire_force"] = obs["tire_force"]
-    rec["pressure_drop"] = dp
-    rec["p2"] = p_gauge
-    rec["p1"] = p_gauge + dp
-    rec["current"] = y[4]
-    rec["current_command"] = cmd
-    rec["kinetic_energy"] = kin
-    rec["potential_energy"] = pot
-    rec["gas_energy"] = gas
-    rec["tire_energy"] = tire
-    rec["stop_energy"] = stop
-    rec["damper_dissipated"] = y[5]
-    rec["friction_dissipated"] = y[6]
-    rec["tire_dissipated"] = y[7]
-    rec["stop_dissipated"] = y[8]
-    rec["stored_energy"] = gas + tire + stop
-    rec["energy_residual"] = residual
+    store_row(
+        out,
+        row,
+        t,
+        y[0],
+        y[1],
+        y[2],
+        y[3],
+        y[4],
+        cmd,
+        rates[1],
+        rates[3],
+        obs["strut_force"],
+        obs["damping_force"],
+        obs["gas_force"],
+        obs["friction_force"],
+        obs["stop_force"],
+        obs["tire_force"],
+        obs["pressure_drop"],
+        obs["gas_pressure"],
+        kin,
+        pot,
+        gas,
+        tire,
+        stop,
+        y[5],
+        y[6],
+        y[7],
+        y[8],
+        residual,
+    )
+
+
+@jitable(inline=True)
+def store_row(
+    out,
+    row,
+    t,
+    xs,
+    vs,
+    xu,
+    vu,
+    current,
+    cmd,
+    a_s,
+    a_u,
+    f_strut,
+    f_d,
+    f_gas,
+    f_f,
+    f_stop,
+    f_t,
+    dp,
+    p_gauge,
+    kin,
+    pot,
+    gas,
+    tire,
+    stop,
+    e_d,
+    e_f,
+    e_t,
+    e_stop,
+    residual,
+):
+    """Write column ``row`` of the trace ``out`` (:data:`N_TRACE` x rows, one row per column of
+    :data:`TRACE_COLUMNS`, in its order) from plain numbers (SI units of the columns)."""
+    out[0, row] = t
+    out[1, row] = xs
+    out[2, row] = xu
+    out[3, row] = xs - xu
+    out[4, row] = vs
+    out[5, row] = vu
+    out[6, row] = vs - vu
+    out[7, row] = a_s
+    out[8, row] = a_u
+    out[9, row] = select(xu > 0.0, xu, 0.0)
+    out[10, row] = f_strut
+    out[11, row] = f_d
+    out[12, row] = f_gas
+    out[13, row] = f_f
+    out[14, row] = f_stop
+    out[15, row] = f_t
+    out[16, row] = dp
+    out[17, row] = p_gauge
+    out[18, row] = p_gauge + dp
+    out[19, row] = current
+    out[20, row] = cmd
+    out[21, row] = kin
+    out[22, row] = pot
+    out[23, row] = gas
+    out[24, row] = tire
+    out[25, row] = stop
+    out[26, row] = e_d
+    out[27, row] = e_f
+    out[28, row] = e_t
+    out[29, row] = e_stop
+    out[30, row] = gas + tire + stop
+    out[31, row] = residual
 
 
 @jitable
@@ -749,7 +895,7 @@ def integrate_drop(
     e0 = observe_start(y, prm, summary)
     status = STATUS_OK
     row = 0
-    n_rows = trace.shape[0]
+    n_rows = trace.shape[1]
     max_res = 0.0
     step = 0
     for step in range(n_steps + 1):
@@ -1023,14 +1169,14 @@ def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, s
 @jitable
 def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
     """Interpolate the states of the trace rows that fall in the step from (t, ``y``, ``f0``) to
-    (t_new, ``y1``, ``f1``) into ``row_states`` (rows x :data:`N_STATE`): the step's cubic
+    (t_new, ``y1``, ``f1``) into ``row_states`` (:data:`N_STATE` x rows): the step's cubic
     Hermite interpolant. Returns the next row. (The rows' forces and energies are evaluated
     afterwards, all rows at once: :func:`trace_from_states`.)"""
-    n_rows = row_states.shape[0]
+    n_rows = row_states.shape[1]
     while row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
         h00, h10, h01, h11 = hermite_weights((row * sample_period - t) / h)
-        for j in range(N_STATE):  # element by element: a row view per row cost 15 ns
-            row_states[row, j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
+        for j in range(N_STATE):  # element by element: a view per row cost 15 ns
+            row_states[j, row] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
         row += 1
     return row
 
@@ -1062,7 +1208,7 @@ def integrate_adaptive(
     bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
     (:func:`peaks_between_steps`). The trace rows' states, every ``sample_period`` from t = 0,
     are the cubic Hermite interpolant of the step's end states and rates (the output sampling
-    does not set the step), written into ``row_states`` (rows x :data:`N_STATE`; no rows: no
+    does not set the step), written into ``row_states`` (:data:`N_STATE` x rows; no rows: no
     trace); their forces and energies are evaluated afterwards (:func:`trace_from_states`).
     Returns the number of rows written.
     """
@@ -1096,7 +1242,7 @@ def integrate_adaptive(
     scale[4] = max(prm["current_max"], 1e-3)
     state_rates(y, cmd, prm, k, tau_table, stages[0], obs[i_now])
     status = observe(y, obs[i_now], prm, summary)
-    n_rows = row_states.shape[0]
+    n_rows = row_states.shape[1]
     row = 0
     max_res = 0.0
     t = 0.0
@@ -1104,7 +1250,7 @@ def integrate_adaptive(
     steps = 0
     if status == STATUS_OK and n_rows > 0:
         for j in range(N_STATE):
-            row_states[0, j] = y[j]
+            row_states[j, 0] = y[j]
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
@@ -1240,7 +1386,7 @@ def run_batch_adaptive(
 ):
     """Kernel: many drops at constant currents (rows of ``y0s``, ``prms``, ``cmds``) by the
     adaptive Dormand-Prince step, summaries only."""
-    empty = np.empty((0, N_STATE))
+    empty = np.empty((N_STATE, 0))
     for j in range(y0s.shape[0]):
         integrate_adaptive(
             y0s[j],
@@ -1266,7 +1412,7 @@ BATCH_ENERGY_EVERY = 10
 
 def run_batch(y0s, dts, n_steps, prms, k, tau_table, kind, cparams, t_table, i_table, summaries):
     """Kernel: many drops (rows of ``y0s``, ``prms``, ``cparams``), summaries only."""
-    empty = np.empty(0, TRACE_DTYPE)
+    empty = np.empty((N_TRACE, 0))
     for j in range(y0s.shape[0]):
         integrate_drop(
             y0s[j],
@@ -1296,35 +1442,109 @@ def rates_vector(y, current_command, prm, k, tau_table, out):
 def rows_at_states(
     times, states, command, jumps, gas_abs, tire_elastic, prm, k, tau_table, e0, out
 ):
-    """Kernel: the trace rows ``out`` (:data:`TRACE_DTYPE`, :func:`record_row`) at the states
-    ``states`` (rows x :data:`N_STATE`) at ``times`` [s], given each row's transcendental parts
-    (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J]. Returns the largest
-    |energy residual| [J] of the rows."""
-    rates = np.empty(N_STATE)
-    y = np.empty(N_STATE)
-    observed = np.zeros(1, OBSERVED_DTYPE)
-    obs = observed[0]
-    max_res = 0.0
-    for j in range(times.shape[0]):
-        for i in range(N_STATE):  # a copy: a row view per row costs more
-            y[i] = states[j, i]
-        state_rates_from(
-            y, command, jumps[j], gas_abs[j], tire_elastic[j], prm, k, tau_table, rates, obs
+    """Kernel: the trace ``out`` (:data:`N_TRACE` x rows, :func:`store_row`) at the states
+    ``states`` (:data:`N_STATE` x rows) at ``times`` [s], given each row's transcendental parts
+    (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J].
+
+    The same functions as a step's rates (:func:`strut_forces_at`, :func:`tire_force_from_elastic`,
+    :func:`accelerations`, :func:`observed_gas_tire_energy`, :func:`energies_from`), branchless
+    and given the parameters as local numbers (read from ``prm`` once: inside the loop a
+    parameter record might alias the output, which keeps LLVM from vectorising): the row loop
+    compiles to AVX vector code, about 5 ns a row where a row by :func:`state_rates` cost 80 ns."""
+    n = times.shape[0]
+    taus = np.empty(n)
+    cur0, cur_step = prm["table_current_start"], prm["table_current_step"]
+    for j in range(n):
+        taus[j] = yield_stress_from_table(states[4, j], tau_table, cur0, cur_step)
+    damper, d1, d2 = prm["damper"], prm["strut_inner_diameter"], prm["piston_outer_diameter"]
+    p_atm, friction, limit = prm["atmospheric_pressure"], prm["friction"], prm["stroke_limit"]
+    k_stop, l_stop = prm["stop_stiffness"], prm["stop_damping"]
+    k_top, l_top = prm["top_stop_stiffness"], prm["top_stop_damping"]
+    m_s, m_u, g, lift = (
+        prm["sprung_mass"],
+        prm["unsprung_mass"],
+        prm["gravity"],
+        prm["lift_fraction"],
+    )
+    c_t, p_tire = prm["tire_damping"], prm["tire_exponent"]
+    n_gas, v0, p0 = prm["polytropic_exponent"], prm["gas_volume"], prm["charge_pressure_absolute"]
+    isothermal = abs(n_gas - 1.0) < 1e-12
+    for j in range(n):
+        xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
+        stroke = xs - xu
+        f_d, dp, f_gas, p_gauge, f_f, f_stop, _el = strut_forces_at(
+            stroke,
+            vs - vu,
+            taus[j],
+            jumps[j],
+            gas_abs[j],
+            damper,
+            d1,
+            d2,
+            p_atm,
+            friction,
+            limit,
+            k_stop,
+            l_stop,
+            k_top,
+            l_top,
+            k,
         )
-        residual, en = observed_residual(y, obs, prm, e0)
-        max_res = max(max_res, abs(residual))
-        record_row(out, j, times[j], y, command, prm, rates, obs, en, residual)
-    return max_res
+        f_t, f_t_el = tire_force_from_elastic(xu, vu, tire_elastic[j], c_t)
+        f_strut = f_d + f_gas + f_f + f_stop
+        a_s, a_u = accelerations(f_strut, f_t, m_s, m_u, g, lift)
+        if isothermal:  # p_0 V_0 ln(V_0 / V): a logarithm, the scalar form
+            kin, pot, gas, tire, stop = mechanical_energy(xs, vs, xu, vu, prm)
+        else:
+            gas, tire = observed_gas_tire_energy(
+                stroke, xu, p_gauge, f_t_el, n_gas, d2, p_atm, v0, p0, p_tire
+            )
+            kin, pot, gas, tire, stop = energies_from(
+                xs, vs, xu, vu, gas, tire, m_s, m_u, g, lift, k_top, k_stop, limit
+            )
+        e_d, e_f, e_t, e_stop = states[5, j], states[6, j], states[7, j], states[8, j]
+        residual = e0 - (kin + pot + gas + tire + stop) - (e_d + e_f + e_t + e_stop)
+        store_row(
+            out,
+            j,
+            times[j],
+            xs,
+            vs,
+            xu,
+            vu,
+            states[4, j],
+            command,
+            a_s,
+            a_u,
+            f_strut,
+            f_d,
+            f_gas,
+            f_f,
+            f_stop,
+            f_t,
+            dp,
+            p_gauge,
+            kin,
+            pot,
+            gas,
+            tire,
+            stop,
+            e_d,
+            e_f,
+            e_t,
+            e_stop,
+            residual,
+        )
 
 
 def row_transcendentals(states, prm):
-    """The transcendental parts of the forces at many states (rows x :data:`N_STATE`), as whole
+    """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as whole
     arrays (numpy's vectorised tanh and power, a few ns per row where the scalar calls cost about
     20 ns each): the smoothed jump tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`), the absolute
     gas pressure [Pa] (:func:`gas_pressure_polytropic`, -1 where the gas volume collapsed) and the
     tire's elastic force k d^p [N] (0 off the ground). They equal the scalar forms to a few
     ulps (``test_trace_rows_equal_the_scalar_rates``)."""
-    xs, vs, xu, vu = states[:, 0], states[:, 1], states[:, 2], states[:, 3]
+    xs, vs, xu, vu = states[0], states[1], states[2], states[3]
     sd = vs - vu
     scale = float(prm["smoothing_velocity"])
     if scale > 0.0:
@@ -1345,16 +1565,17 @@ def row_transcendentals(states, prm):
 
 
 def trace_from_states(times, states, command, prm, k, tau_table, e0):
-    """The trace (:data:`TRACE_DTYPE` rows) at the states ``states`` (rows x :data:`N_STATE`) at
-    ``times`` [s] at the current command ``command`` [A] (constant), energy residuals from the
-    touchdown energy ``e0`` [J]: the transcendental parts as whole arrays
-    (:func:`row_transcendentals`), then one compiled pass (:func:`rows_at_states`). Returns
-    (trace, largest |energy residual| [J] of its rows)."""
-    out = np.empty(times.shape[0], TRACE_DTYPE)
+    """The trace (:data:`N_TRACE` x rows, a row per column of :data:`TRACE_COLUMNS`) at the
+    states ``states`` (:data:`N_STATE` x rows) at ``times`` [s] at the current command
+    ``command`` [A] (constant), energy residuals from the touchdown energy ``e0`` [J]: the
+    transcendental parts as whole arrays (:func:`row_transcendentals`), then one compiled,
+    vectorised pass (:func:`rows_at_states`). Returns (trace, largest |energy residual| [J] of
+    its rows)."""
+    out = np.empty((N_TRACE, times.shape[0]))
     if times.shape[0] == 0:
         return out, 0.0
     jump, gas, tire = row_transcendentals(states, prm)
-    max_res = compile_kernel(rows_at_states)(
+    compile_kernel(rows_at_states, error_model="numpy")(
         times, states, command, jump, gas, tire, prm, k, tau_table, e0, out
     )
-    return out, float(max_res)
+    return out, float(np.max(np.abs(out[N_TRACE - 1])))

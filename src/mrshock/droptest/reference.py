@@ -66,10 +66,7 @@ def simulate_drop_reference(
     sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
     e0 = float(sum(dy.mechanical_energy(y0[0], y0[1], y0[2], y0[3], prm)))
     rows, _ = dy.trace_from_states(
-        sol.t, np.ascontiguousarray(sol.y.T), float(current), prm, k, tau, e0
+        sol.t, np.ascontiguousarray(sol.y), float(current), prm, k, tau, e0
     )
-    df = pd.DataFrame(
-        rows.view(np.float64).reshape(sol.t.size, dy.N_TRACE),
-        columns=pd.Index(TRACE_HEADERS, dtype=object),
-    )
+    df = pd.DataFrame(rows.T, columns=pd.Index(TRACE_HEADERS, dtype=object))
     return df, {"nfev": sol.nfev, "status": sol.status, "message": sol.message}

@@ -197,7 +197,7 @@ def simulate_drop(
         # the explicit step's stability bounds the adaptive one too: refuse the same rigs
         check_run_size(design, rig, losses, dt_target, duration, sample_rate)
         n_rows = math.floor(duration * sample_rate * (1.0 + 1e-12)) + 1
-        states = np.empty((n_rows, dy.N_STATE))  # the kernel writes states[:returned]
+        states = np.empty((dy.N_STATE, n_rows))  # the kernel writes states[:, :returned]
         rows = compile_kernel(dy.run_adaptive)(
             y0,
             duration,
@@ -215,7 +215,7 @@ def simulate_drop(
         )
         trace, max_res = dy.trace_from_states(
             np.arange(rows) * (1.0 / sample_rate),
-            states[:rows],
+            np.ascontiguousarray(states[:, :rows]),
             i0,
             prm,
             k,
@@ -229,7 +229,7 @@ def simulate_drop(
         check_run_size(design, rig, losses, dt, duration, sample_rate)
         every = round(1.0 / (sample_rate * dt))
         n_steps = round(duration / dt)
-        trace = np.empty(n_steps // every + 1, dy.TRACE_DTYPE)
+        trace = np.empty((dy.N_TRACE, n_steps // every + 1))
         rows = compile_kernel(dy.run_single)(
             y0, dt, n_steps, every, prm, k, tau, kind, cparams, t_tab, i_tab, trace, sv
         )
@@ -250,11 +250,7 @@ def simulate_drop(
         raise residual_error(
             f"energy residual {summary.energy_residual:.3g} J", dt, time_step is not None
         )
-    df = pd.DataFrame(
-        trace[:rows].view(np.float64).reshape(rows, dy.N_TRACE),
-        columns=_trace_index(),
-        copy=False,
-    )
+    df = pd.DataFrame(trace[:, :rows].T, columns=_trace_index(), copy=False)
     cond = {
         "sink_speed": v0,
         "impact_energy": ie,
