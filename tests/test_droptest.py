@@ -1112,12 +1112,13 @@ def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
     column equals the per-row scalar evaluation (``state_rates``, ``observed_residual``,
     ``record_row``, as the rows were written during the steps before) within 1e-13 of the
     column's largest magnitude, the energy residual within 1e-9 J: at the paper drop's states
-    and at random states across both end stops, tire lift-off, rest and the smoothed jump."""
+    and at random states across both end stops, tire lift-off, rest and the smoothed jump, for
+    the rig's gas (n = 1.1) and an isothermal one (n = 1, whose gas energy is a logarithm)."""
     from mrshock._jit import compile_kernel
     from mrshock.droptest import dynamics as dy
     from mrshock.droptest.prepare import prepare
 
-    run = prepare(design, rig)
+    gas = prepare(design, rig)
     names = ["sprung_displacement", "sprung_velocity", "unsprung_displacement"]
     names += ["unsprung_velocity", "current", "damper_dissipated", "friction_dissipated"]
     names += ["tire_dissipated", "stop_dissipated"]
@@ -1152,11 +1153,12 @@ def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
             residual, en = dy.observed_residual(y, obs[0], prm, e0)
             dy.record_row(out, j, times[j], y, y[4], prm, rates, obs[0], en, residual)
 
-    expected = np.empty((dy.N_TRACE, times.size))
-    compile_kernel(scalar_rows)(times, states, run.prm, run.k, run.tau, e0, expected)
     command = [name for name, _ in dy.TRACE_COLUMNS].index("current_command")
-    for current in (0.0, 1.5):  # the command column; the rows' current is their state's
-        expected[command] = current
+    isothermal = prepare(design, rig.updated(polytropic_exponent=1.0))
+    for run, current in ((gas, 0.0), (gas, 1.5), (isothermal, 0.5)):
+        expected = np.empty((dy.N_TRACE, times.size))
+        compile_kernel(scalar_rows)(times, states, run.prm, run.k, run.tau, e0, expected)
+        expected[command] = current  # the command column; the rows' current is their state's
         rows, max_res = dy.trace_from_states(times, states, current, run.prm, run.k, run.tau, e0)
         for c, (name, _unit) in enumerate(dy.TRACE_COLUMNS):
             want, got = expected[c], rows[c]
