@@ -205,7 +205,10 @@ def valve_force_table(force_of_velocity, peak_velocity: float):
     linearly (last slope) to 1000 times it. InputError if the valve's force is not increasing in
     s_dot (the compliance model needs its inverse)."""
     peak = max(float(peak_velocity), 1e-6)
-    pos = np.concatenate([[1e-7 * peak], np.geomspace(1e-5 * peak, 3 * peak, _TABLE_POINTS)])
+    # The first node stands for the knee s_dot -> 0+: with a pre-yield path c_pre in parallel
+    # (bi_viscous_speed) the pre-yield slope through it is c_pre / (1 + s_1 c_pre / F_1), so at
+    # s_1 = 1e-13 peak it is c_pre to 3e-8 for c_pre <= 1e7 N s/m and F_1 >= 10 N.
+    pos = np.concatenate([[1e-13 * peak], np.geomspace(1e-5 * peak, 3 * peak, _TABLE_POINTS)])
     v = np.concatenate([-pos[::-1], [0.0], pos])
     f = np.asarray(force_of_velocity(v), dtype=float)
     f = f - f[pos.size]  # the valve carries no force at rest (the gas force is added apart)
