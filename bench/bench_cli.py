@@ -2,11 +2,14 @@
 (on two synthetic traces, also with ``--bootstrap 0`` to show the refits' share, and the README's
 example on the three 0 A drops of examples/).
 
-Each command runs as its own process, warm (file cache and numba cache filled by a first run),
-best of N, wall and CPU time (user + sys of the child: on a shared machine CPU time is the steadier
-number). Baseline measured in the same run: ``mrshock --help`` (Python, numpy, typer), the floor a
-command cannot go below, and, with ``--baseline-src DIR``, the same commands with another source
-tree first on the path (e.g. main's, for before/after).
+Each command runs as its own process, warm (file cache, numba cache and bytecode cache filled by a
+first run), best of N, wall and CPU time (user + sys of the child: on a shared machine CPU time is
+the steadier number). Baseline measured in the same run: ``mrshock --help`` (Python, numpy,
+typer), the floor a command cannot go below, and, with ``--baseline-src DIR``, the same commands
+with another source tree first on the path (e.g. main's, for before/after).
+Bytecode: the children write and read their ``.pyc`` files under a temporary
+``PYTHONPYCACHEPREFIX``, even where the environment sets ``PYTHONDONTWRITEBYTECODE`` (an installed
+package has its bytecode; without it every run compiles mrshock's source again, 0.06 s of ``fit``).
 Aims (issue 14): curve, check, losses --method handbook <= 0.5 s; fit <= 1.5 s.
 
 Run:  .venv/bin/python bench/bench_cli.py [--repeats 5] [--baseline-src ../main/src]
@@ -29,8 +32,9 @@ AIMS = {"curve": 0.5, "check": 0.5, "losses": 0.5, "fit": 1.5, "fit-readme": 1.5
 EXAMPLES = sorted(str(p) for p in (SRC.parent / "examples").glob("drop_*_0A.csv"))
 
 
-def run(src, args, repeats):
-    env = dict(os.environ, PYTHONPATH=str(src))
+def run(src, args, repeats, pycache):
+    env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(pycache))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     exe = [sys.executable, "-c", "import sys; from mrshock.cli import main; sys.exit(main())"]
     walls, cpus = [], []
     for _ in range(repeats + 1):  # the first run warms the caches
@@ -105,7 +109,7 @@ def main():
         if opts.baseline_src:
             trees["baseline"] = opts.baseline_src.resolve()
         results = {
-            (tree, name): run(src, args, opts.repeats)
+            (tree, name): run(src, args, opts.repeats, Path(tmp) / "pycache")
             for name, args in commands.items()
             for tree, src in trees.items()
         }

@@ -171,7 +171,30 @@ def _report_findings(findings) -> None:
         raise typer.Exit(1)
 
 
+class _NoProgress:
+    """What a disabled ``rich.progress.Progress`` does (nothing), without importing rich
+    (0.02-0.04 s of ``fit``'s start-up when stderr is not a terminal)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def add_task(self, description, **fields):
+        return 0
+
+    def update(self, task, **fields):
+        pass
+
+    def advance(self, task, advance=1):
+        pass
+
+
 def _progress():
+    """A transient spinner with the elapsed time on a terminal's stderr, else :class:`_NoProgress`."""
+    if not sys.stderr.isatty():
+        return _NoProgress()
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     return Progress(
@@ -179,7 +202,6 @@ def _progress():
         TextColumn("{task.description}"),
         TimeElapsedColumn(),
         transient=True,
-        disable=not sys.stderr.isatty(),
     )
 
 
