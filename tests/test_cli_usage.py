@@ -129,6 +129,21 @@ def test_help_exits_0(no_click, capsys):
     assert code == 0 and "--velocity" in out and err == ""
 
 
+@pytest.mark.parametrize("command", COMMANDS, ids=" ".join)
+def test_one_command_parser_has_the_whole_apps_help(command):
+    """``main`` builds the parser of the named command only (issue 14: the whole app's costs
+    0.015 s more); its help is the one the whole app prints for that command."""
+    from typer.main import get_command
+
+    from mrshock.cli import _command_line, app
+
+    assert set(_command_line(list(command)).commands) == {command[0]}
+    whole = io.StringIO()
+    with contextlib.redirect_stdout(whole):
+        get_command(app)(args=[*command, "--help"], prog_name="mrshock", standalone_mode=False)
+    assert _help(command) == whole.getvalue()
+
+
 def test_entry_point_without_click_installed(tmp_path):
     """A fresh interpreter in which click cannot be imported at all: typer and mrshock load, and a
     usage error is one line, exit 2."""

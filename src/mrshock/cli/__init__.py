@@ -20,7 +20,8 @@ from typing import Annotated
 
 import typer
 
-app = typer.Typer(
+#: Settings of :data:`app` (and of the one-command app :func:`_command_line` builds from it).
+_APP_OPTIONS = dict(
     help="mrshock: MR shock absorbers for aircraft landing gear: design model, "
     "checks, drop tests, reports.",
     no_args_is_help=True,
@@ -28,6 +29,7 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
 )
+app = typer.Typer(**_APP_OPTIONS)
 
 #: The ``--force`` option of every command that writes files (shared: one name, one help).
 ForceOpt = Annotated[
@@ -65,6 +67,31 @@ COMMAND_MODULES = ("core", "analysis", "drop", "losses", "field", "export", "ser
 
 for _name in COMMAND_MODULES:
     importlib.import_module(f"{__name__}.{_name}")
+
+
+def _command_line(args: list[str]):
+    """The click command that parses ``args``: for ``mrshock <command> ...`` (a command or group
+    named exactly) a group holding only that command, else the whole :data:`app`.
+
+    Typer builds the parser of every command it holds (each parameter's annotations evaluated):
+    0.02 s for all of mrshock's, most of it for commands other than the one run. The command's
+    own parser, help and errors are the same; ``mrshock --help``, an unknown or misspelt command
+    (with typer's suggestion) and no command at all go to the whole app.
+    """
+    from typer.main import get_command, get_command_name, get_group
+
+    name = args[0] if args and not args[0].startswith("-") else None
+    commands = [
+        c
+        for c in app.registered_commands
+        if (c.name or get_command_name(c.callback.__name__)) == name
+    ]
+    groups = [g for g in app.registered_groups if g.name == name]
+    if not commands and not groups:
+        return get_command(app)
+    one = typer.Typer(**_APP_OPTIONS)
+    one.registered_commands, one.registered_groups = commands, groups
+    return get_group(one)  # a group even for one command: ``name`` stays the first argument
 
 
 def _flag_names(message: str, field: str, argv: list[str]) -> str:
@@ -164,7 +191,7 @@ def main(argv: list[str] | None = None) -> int:
         with warnings.catch_warnings():
             warnings.simplefilter("once")
             warnings.showwarning = one_line
-            code = app(args=args, prog_name="mrshock", standalone_mode=False)
+            code = _command_line(args)(args=args, prog_name="mrshock", standalone_mode=False)
     except MrshockError as exc:
         print(f"error: {_one_line(_flag_names(str(exc), exc.name, args))}", file=sys.stderr)
         return 2
