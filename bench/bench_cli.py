@@ -32,10 +32,20 @@ AIMS = {"curve": 0.5, "check": 0.5, "losses": 0.5, "fit": 1.5, "fit-readme": 1.5
 EXAMPLES = sorted(str(p) for p in (SRC.parent / "examples").glob("drop_*_0A.csv"))
 
 
-def run(src, args, repeats, pycache):
+#: The third-party modules ``fit`` imports (typer._adapters: typer parses with pydantic; least_squares
+#: runs scipy.optimize's package import; the residual figure is a Figure saved by Agg): a floor
+#: that no change in mrshock goes below while it uses these libraries.
+FIT_LIBRARIES = (
+    "import numpy, typer._adapters, scipy.optimize, scipy.special, tomlkit, matplotlib.figure, "
+    "matplotlib.backends.backend_agg"
+)
+MAIN = "import sys; from mrshock.cli import main; sys.exit(main())"
+
+
+def run(src, args, repeats, pycache, code=MAIN):
     env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(pycache))
     env.pop("PYTHONDONTWRITEBYTECODE", None)
-    exe = [sys.executable, "-c", "import sys; from mrshock.cli import main; sys.exit(main())"]
+    exe = [sys.executable, "-c", code]
     walls, cpus = [], []
     for _ in range(repeats + 1):  # the first run warms the caches
         before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -113,6 +123,7 @@ def main():
             for name, args in commands.items()
             for tree, src in trees.items()
         }
+        libraries = run(SRC, [], opts.repeats, Path(tmp) / "pycache", FIT_LIBRARIES)[1]
     print(f"CLI start-up, best of {opts.repeats} warm runs: wall [s] / CPU [s]")
     head = "".join(f"{tree:>22}" for tree in trees)
     print(f"  {'command':<10}{head}{'this / baseline':>18}{'aim':>7}")
@@ -131,6 +142,11 @@ def main():
     print(f"  floor (--help: Python, numpy, typer): {floor:.3f} s CPU; commands above it:")
     for name in AIMS:
         print(f"    {name:<8} +{results['this tree', name][1] - floor:.3f} s CPU")
+    print(
+        f"  fit's third-party imports alone ({FIT_LIBRARIES[7:]}): {libraries:.3f} s CPU; "
+        f"fit +{results['this tree', 'fit'][1] - libraries:.3f} s, "
+        f"fit-readme +{results['this tree', 'fit-readme'][1] - libraries:.3f} s above them"
+    )
 
 
 if __name__ == "__main__":
