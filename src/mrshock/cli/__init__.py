@@ -48,6 +48,17 @@ def command_provenance(inputs=None) -> dict:
     return provenance(inputs, argv=["mrshock", *_ARGV] if _ARGV else None)
 
 
+def one_blas_thread() -> None:
+    """Make OpenBLAS libraries loaded from now on start one thread (``OPENBLAS_NUM_THREADS=1``,
+    unless the environment sets it): for a command whose matrices are far below OpenBLAS's
+    threading sizes, as ``fit``'s (a few thousand rows by a few parameters: the same results, bit
+    for bit). Called before the command's first scipy import, it spares scipy's own OpenBLAS its
+    thread pool, which costs 0.1-0.2 s CPU at load on this 2-core machine. numpy's copy is loaded
+    already (``import mrshock`` imports numpy) and keeps its threads; a library user's process is
+    never touched (only the command calls this)."""
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+
 def require_extra(module: str, extra: str):
     """Import an optional dependency, or an input error naming the extra that brings it."""
     import importlib

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from . import ForceOpt, app, command_provenance
+from . import ForceOpt, app, command_provenance, one_blas_thread
 
 TracesArg = Annotated[
     list[Path],
@@ -400,6 +400,7 @@ def fit(
     Jacobian and bootstrap intervals; exit status 1 if a parameter lies on its bound, an
     interval is wider than ten times its value, or the residual exceeds the data's scale."""
 
+    one_blas_thread()  # before the first scipy import (in the fit)
     from ..design import design_text
     from ..designs import resolve
     from ..errors import InputError
