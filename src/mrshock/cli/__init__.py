@@ -53,9 +53,9 @@ def one_blas_thread() -> None:
     unless the environment sets it): for a command whose matrices are far below OpenBLAS's
     threading sizes, as ``fit``'s (a few thousand rows by a few parameters: the same results, bit
     for bit). Called before the command's first scipy import, it spares scipy's own OpenBLAS its
-    thread pool, which costs 0.1-0.2 s CPU at load on this 2-core machine. numpy's copy is loaded
-    already (``import mrshock`` imports numpy) and keeps its threads; a library user's process is
-    never touched (only the command calls this)."""
+    thread pool: importing scipy.optimize takes 0.05-0.06 s less CPU and wall time on a 2-core
+    machine. numpy's copy is loaded already (``import mrshock`` imports numpy) and keeps its
+    threads; a library user's process is never touched (only the command calls this)."""
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 
