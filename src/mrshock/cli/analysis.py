@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from . import ForceOpt, app, command_provenance
+from . import ForceOpt, app, command_provenance, one_blas_thread
 
 TracesArg = Annotated[
     list[Path],
@@ -171,7 +171,30 @@ def _report_findings(findings) -> None:
         raise typer.Exit(1)
 
 
+class _NoProgress:
+    """What a disabled ``rich.progress.Progress`` does (nothing), without importing rich
+    (0.02-0.04 s of ``fit``'s start-up when stderr is not a terminal)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+    def add_task(self, description, **fields):
+        return 0
+
+    def update(self, task, **fields):
+        pass
+
+    def advance(self, task, advance=1):
+        pass
+
+
 def _progress():
+    """A transient spinner with the elapsed time on a terminal's stderr, else :class:`_NoProgress`."""
+    if not sys.stderr.isatty():
+        return _NoProgress()
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     return Progress(
@@ -179,7 +202,6 @@ def _progress():
         TextColumn("{task.description}"),
         TimeElapsedColumn(),
         transient=True,
-        disable=not sys.stderr.isatty(),
     )
 
 
@@ -378,6 +400,7 @@ def fit(
     Jacobian and bootstrap intervals; exit status 1 if a parameter lies on its bound, an
     interval is wider than ten times its value, or the residual exceeds the data's scale."""
 
+    one_blas_thread()  # before the first scipy import (in the fit)
     from ..design import design_text
     from ..designs import resolve
     from ..errors import InputError
