@@ -1420,11 +1420,13 @@ def rates_vector(y, current_command, prm, k, tau_table, out):
 
 
 def rows_at_states(
-    times, states, command, jumps, gas_abs, tire_elastic, prm, k, tau_table, e0, out
+    times, states, command, jumps, gas_ratios, tire_powers, prm, k, tau_table, e0, out
 ):
     """Kernel: the trace ``out`` (:data:`N_TRACE` x rows, :func:`store_motion_columns`) at the
     states ``states`` (:data:`N_STATE` x rows) at ``times`` [s], given each row's transcendental
-    parts (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J].
+    parts (:func:`row_transcendentals`: the smoothed jump [-], the gas's pressure ratio
+    (V_0 / V)^n [-], 0 where the gas volume collapsed, and the tire's d^p [m^p]) and the
+    touchdown energy ``e0`` [J].
 
     The same functions as a step's rates (:func:`strut_forces_at`, :func:`tire_force_from_elastic`,
     :func:`accelerations`, :func:`observed_gas_tire_energy`, :func:`energies_from`), branchless
@@ -1455,7 +1457,7 @@ def rows_at_states(
         prm["gravity"],
         prm["lift_fraction"],
     )
-    c_t, p_tire = prm["tire_damping"], prm["tire_exponent"]
+    c_t, p_tire, k_tire = prm["tire_damping"], prm["tire_exponent"], prm["tire_stiffness"]
     v0, p0 = prm["gas_volume"], prm["charge_pressure_absolute"]
     for j in range(n):  # forces (four loops of few stores each: LLVM vectorises them)
         xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
@@ -1464,7 +1466,7 @@ def rows_at_states(
             vs - vu,
             taus[j],
             jumps[j],
-            gas_abs[j],
+            select(gas_ratios[j] > 0.0, p0 * gas_ratios[j], -1.0),
             damper,
             d1,
             d2,
@@ -1477,14 +1479,18 @@ def rows_at_states(
             l_top,
             k,
         )
-        f_t, _f_t_el = tire_force_from_elastic(xu, vu, tire_elastic[j], c_t)
+        f_t, _f_t_el = tire_force_from_elastic(
+            xu, vu, select(xu > 0.0, k_tire * tire_powers[j], 0.0), c_t
+        )
         f_strut = f_d + f_gas + f_f + f_stop
         a_s, a_u = accelerations(f_strut, f_t, m_s, m_u, g, lift)
         store_force_columns(out, j, a_s, a_u, f_strut, f_d, f_gas, f_f, f_stop, f_t, dp, p_gauge)
     for j in range(n):  # energies
         xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
+        gas_abs = select(gas_ratios[j] > 0.0, p0 * gas_ratios[j], -1.0)
+        elastic = select(xu > 0.0, k_tire * tire_powers[j], 0.0)
         gas, tire = observed_gas_tire_energy(
-            xs - xu, xu, gas_abs[j] - p_atm, tire_elastic[j], n_gas, d2, p_atm, v0, p0, p_tire
+            xs - xu, xu, gas_abs - p_atm, elastic, n_gas, d2, p_atm, v0, p0, p_tire
         )
         gas = select(isothermal, gas_isothermal[j], gas)
         kin, pot, gas, tire, stop = energies_from(
@@ -1512,31 +1518,45 @@ def rows_at_states(
         )
 
 
+def row_bases(states, scale, volume, area, out):
+    """Kernel: the arguments of the trace rows' transcendental parts (:func:`row_transcendentals`)
+    into ``out`` (3 x rows), at the states ``states`` (:data:`N_STATE` x rows): s_dot / v_eps
+    [-] (``scale`` = v_eps [m/s] > 0; sgn(s_dot) for v_eps = 0), V_0 / V [-] (``volume`` V_0
+    [m^3], ``area`` A_2 [m^2], V = V_0 - A_2 s; 0 where V <= 0, the gas collapsed) and the tire
+    deflection max(x_u, 0) [m]: one pass of vector code where the numpy expressions took a
+    temporary array each."""
+    for j in range(states.shape[1]):
+        xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
+        sd = vs - vu
+        if scale > 0.0:
+            out[0, j] = sd / scale
+        else:
+            out[0, j] = select(sd > 0.0, 1.0, select(sd < 0.0, -1.0, 0.0))
+        v = volume - area * (xs - xu)
+        out[1, j] = select(v > 0.0, volume / v, 0.0)
+        out[2, j] = maximum(xu, 0.0)
+
+
 def row_transcendentals(states, prm):
-    """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as whole
-    arrays (numpy's vectorised tanh and power, a few ns per row where the scalar calls cost about
-    20 ns each): the smoothed jump tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`), the absolute
-    gas pressure [Pa] (:func:`gas_pressure_polytropic`, -1 where the gas volume collapsed) and the
-    tire's elastic force k d^p [N] (0 off the ground). They equal the scalar forms to a few
-    ulps (``test_trace_rows_equal_the_scalar_rates``)."""
-    xs, vs, xu, vu = states[0], states[1], states[2], states[3]
-    sd = vs - vu
+    """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as a
+    3 x rows array (numpy's vectorised tanh and power in place, a few ns per row where the
+    scalar calls cost about 20 ns each; their arguments by :func:`row_bases`): the smoothed jump
+    tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`; tanh is +-1 in double precision beyond
+    |x| = 19, as the scalar form's cut at 20), the gas's pressure ratio (V_0 / V)^n [-]
+    (:func:`gas_pressure_polytropic`; 0 where the gas volume collapsed) and the tire's d^p
+    [m^p] (0 off the ground). They equal the scalar forms to a few ulps
+    (``test_trace_rows_equal_the_scalar_rates``)."""
+    out = np.empty((3, states.shape[1]))
     scale = float(prm["smoothing_velocity"])
-    if scale > 0.0:
-        jump = np.where(np.abs(sd) > 20.0 * scale, np.copysign(1.0, sd), np.tanh(sd / scale))
-    else:
-        jump = np.sign(sd)
     d2 = float(prm["piston_outer_diameter"])
-    volume = float(prm["gas_volume"])
-    v = volume - math.pi / 4.0 * d2 * d2 * (xs - xu)
-    ok = v > 0.0
-    ratio = np.power(volume / np.where(ok, v, volume), float(prm["polytropic_exponent"]))
-    gas = np.where(ok, float(prm["charge_pressure_absolute"]) * ratio, -1.0)
-    elastic = float(prm["tire_stiffness"]) * np.power(
-        np.maximum(xu, 0.0), float(prm["tire_exponent"])
+    compile_kernel(row_bases, error_model="numpy")(
+        states, scale, float(prm["gas_volume"]), math.pi / 4.0 * d2 * d2, out
     )
-    tire = np.where(xu > 0.0, elastic, 0.0)
-    return jump, gas, tire
+    if scale > 0.0:
+        np.tanh(out[0], out=out[0])
+    np.power(out[1], float(prm["polytropic_exponent"]), out=out[1])
+    np.power(out[2], float(prm["tire_exponent"]), out=out[2])
+    return out
 
 
 def trace_from_states(times, states, command, prm, k, tau_table, e0):
