@@ -465,6 +465,27 @@ def test_far23_formulas_worked_numbers():
     assert reserve_sink_speed_far23_727(2.0) == pytest.approx(2.4)
 
 
+@given(
+    h=st.floats(0.0, 1.0),
+    d=st.floats(0.0, 0.5),
+    lift=st.floats(0.0, 1.0),
+)
+def test_far23_weight_ratio_floats_equal_arrays(h, d, lift):
+    """23.725(b)'s W_e / W: Python floats (one drop's summary, no arrays made) give the bits of
+    the array path (a batch), in [1 - L, 1] (the ratio is a weighted mean of 1 and 1 - L), and
+    a negative height is refused in both."""
+    from mrshock.droptest.far23 import effective_weight_ratio
+
+    scalar = effective_weight_ratio(h, d, lift)
+    array = effective_weight_ratio(np.array([h, h]), np.array([d, d]), lift)
+    assert type(scalar) is float
+    assert np.array_equal(array, [scalar, scalar])
+    assert 1.0 - lift - 1e-15 <= scalar <= 1.0 + 1e-15
+    for bad in (-1e-3, np.array([h, -1e-3])):
+        with pytest.raises(InputError, match="drop_height"):
+            effective_weight_ratio(bad, d, lift)
+
+
 def test_far23_load_factor_and_pass_fail_from_the_rule(design, rig):
     """14 CFR 23.725(e), computed here from the trace: n = n_j W_e / W + L with n_j the peak
     sprung deceleration in g plus 1 and W_e / W = (h + (1 - L) d) / (h + d) of 23.725(b), h the

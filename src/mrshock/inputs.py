@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import InputError
@@ -29,6 +31,14 @@ def finite_array(value, name: str) -> np.ndarray:
         where = f"[{', '.join(str(int(i)) for i in idx)}]" if arr.ndim else ""
         raise InputError(f"{name}{where}", float(arr[tuple(idx)]), "a finite number")
     return arr
+
+
+def finite_value(value, name: str):
+    """``value`` itself if it is a finite Python float (the fast path of a scalar call, no
+    array made), else :func:`finite_array` of it (which judges it)."""
+    if type(value) is float and math.isfinite(value):
+        return value
+    return finite_array(value, name)
 
 
 #: Largest stroke velocity the model takes [m/s]: the speed of sound in the fluid is about

@@ -22,6 +22,7 @@ import math
 
 import numpy as np
 
+from .._jit import select
 from ..errors import InputError
 from ..inputs import finite_array
 
@@ -38,7 +39,7 @@ RESERVE_HEIGHT_FACTOR = 1.44
 
 
 def _out(x):
-    return float(x) if np.ndim(x) == 0 else x
+    return x if type(x) is float else float(x) if np.ndim(x) == 0 else x
 
 
 def limit_drop_height_far23_725a(wing_loading):
@@ -67,18 +68,27 @@ def effective_weight_far23_725b(weight, drop_height, deflection, lift_fraction):
 
 
 def effective_weight_ratio(drop_height, deflection, lift_fraction):
-    """W_e / W of 23.725(b); 1 when h + d = 0 or L = 0."""
-    h = np.asarray(drop_height, dtype=float)
-    d = np.asarray(deflection, dtype=float)
-    if np.any(h < 0) or np.any(d < 0):
+    """W_e / W of 23.725(b); 1 when h + d = 0 or L = 0. Python floats stay floats (one drop's
+    summary, no arrays made); arrays broadcast."""
+    h, d = _floats(drop_height), _floats(deflection)
+    if _any(h < 0) or _any(d < 0):
         raise InputError(
             "drop_height/deflection", (float(np.min(h)), float(np.min(d))), "values >= 0 m"
         )
-    if not 0.0 <= float(np.max(lift_fraction)) <= 1.0:
+    lift_max = lift_fraction if type(lift_fraction) is float else float(np.max(lift_fraction))
+    if not 0.0 <= lift_max <= 1.0:
         raise InputError("lift_fraction", lift_fraction, "0 <= L <= 1")
     total = h + d
-    safe = np.where(total > 0, total, 1.0)
-    return _out(np.where(total > 0, (h + (1.0 - lift_fraction) * d) / safe, 1.0))
+    safe = select(total > 0, total, 1.0)
+    return _out(select(total > 0, (h + (1.0 - lift_fraction) * d) / safe, 1.0))
+
+
+def _floats(x):
+    return x if type(x) is float else np.asarray(x, dtype=float)
+
+
+def _any(condition):
+    return condition if type(condition) is bool else bool(np.any(condition))
 
 
 def load_factor_far23(drop_load_factor, weight_ratio, lift_fraction):

@@ -180,7 +180,8 @@ def summary_columns(sv, prm, sink_speed, impact_energy, limit_load_factor=None) 
     xs_peak = sv["first_peak_sprung_displacement"]
     eff_gear = ratio(sv["gear_work_first_peak"], sv["peak_tire_force"] * xs_peak)
     n_j = sv["peak_sprung_deceleration"] / g + 1.0
-    height = np.asarray(sink_speed) ** 2 / (2.0 * g)
+    v = sink_speed if type(sink_speed) is float else np.asarray(sink_speed)
+    height = v * v / (2.0 * g)  # v * v: numpy's v ** 2, and floats stay floats (one drop)
     n = load_factor_far23(
         n_j, effective_weight_ratio(height, sv["peak_sprung_displacement"], lift), lift
     )

@@ -18,7 +18,7 @@ import numpy as np
 
 from .._jit import compile_kernel
 from ..errors import InputError
-from ..inputs import finite_array
+from ..inputs import finite_value
 from . import dynamics as dy
 from .batch import default_chunk, simulate_drops
 from .controllers import controller_from
@@ -164,8 +164,8 @@ def simulate_drop(
             )
         )[0]
     )
-    duration = _finite_float(duration, "duration")
-    sample_rate = _finite_float(sample_rate, "sample_rate")
+    duration = float(finite_value(duration, "duration"))
+    sample_rate = float(finite_value(sample_rate, "sample_rate"))
     if duration <= 0:
         raise InputError("duration", duration, "a time > 0 s")
     if sample_rate <= 0:
@@ -260,14 +260,6 @@ def simulate_drop(
         "time_step": dt,
     }
     return DropResult(trace=df, summary=summary, design=design, rig=rig, conditions=cond)
-
-
-def _finite_float(value, name):
-    """A finite float from a number (fast path) or anything :func:`finite_array` takes (and
-    judges)."""
-    if type(value) is float and math.isfinite(value):
-        return value
-    return float(finite_array(value, name))
 
 
 @functools.cache

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..inputs import finite_array
+from ..inputs import finite_value
 from ..paper import GRAVITY
 from .rig import static_equilibrium, top_out_stroke
 
@@ -125,7 +125,7 @@ def sink_speed_for(
             "exactly one of sink_speed [m/s], drop_height [m], impact_energy [J]",
         )
     name, value = given[0]
-    value = finite_array(value, name)
+    value = finite_value(value, name)
     if np.any(value < 0):
         raise InputError(name, float(np.min(value)), "a value >= 0")
     if name == "sink_speed":
