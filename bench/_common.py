@@ -39,6 +39,24 @@ def timings(fn, repeat: int = 3, number: int = 1, clock=time.perf_counter):
     return best, median
 
 
+def best_alternating(fns, rounds: int = 5, numbers=None, clock=time.perf_counter):
+    """Best time per call [s] of each callable of ``fns``, timed in turn over ``rounds`` rounds
+    (``numbers``: calls of each per round, each call timed alone; default 1): a change of the
+    machine's load during the measurement meets every callable alike, so that their ratios
+    compare like with like. Returns a list of (best seconds, last result) in the order of
+    ``fns``."""
+    numbers = numbers or [1] * len(fns)
+    best = [float("inf")] * len(fns)
+    out = [None] * len(fns)
+    for _ in range(rounds):
+        for i, (fn, number) in enumerate(zip(fns, numbers)):
+            for _ in range(number):
+                t = clock()
+                out[i] = fn()
+                best[i] = min(best[i], clock() - t)
+    return list(zip(best, out))
+
+
 def _runs(fn, repeat, number, clock):
     times = []
     out = None

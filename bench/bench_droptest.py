@@ -11,19 +11,25 @@
    solve_ivp DOP853 at matched accuracy on a sample of the same drops, extrapolated per drop.
 
 The machine is shared: the load average (/proc/loadavg) is printed before and after; read the
-ratios, which are measured side by side in the same run.
+ratios, which are measured side by side in the same run. The one drop's timings alternate:
+each round times the solve_ivp runs once and ours 6 times (10 rounds, the best of each kept),
+so a baseline is timed at its best of 10 (best of 2 before), and a load change during the
+measurement meets both sides alike.
 
-Run: ``.venv/bin/python bench/bench_droptest.py`` (prints absolute times and ratios).
+Run: ``.venv/bin/python bench/bench_droptest.py`` (prints absolute times and ratios);
+``--single``: the one drop only.
 """
 
 from __future__ import annotations
 
 import os
+import sys
 import warnings
 
 import numpy as np
 
 import mrshock
+from _common import best_alternating
 from _common import best_of as best
 from mrshock.droptest import load_rig, simulate_drop, simulate_drops
 from mrshock.droptest.reference import simulate_drop_reference
@@ -54,7 +60,7 @@ PEAK_SAMPLE_RATE = 2e5
 
 
 def equal_accuracy_ivp(design, rig, target_error, truth, method, **start):
-    """Loosest rtol with an error <= target; returns (rtol, seconds, error)."""
+    """Loosest rtol with an error <= target; returns (rtol, the run at 5 kHz to time, error)."""
     for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9):
 
         def run(rtol=rtol, rate=5000.0):
@@ -65,9 +71,8 @@ def equal_accuracy_ivp(design, rig, target_error, truth, method, **start):
         df = run(rate=PEAK_SAMPLE_RATE)
         err = np.max(np.abs(ref_values(df) / truth - 1))
         if err <= target_error:
-            seconds, _ = best(run, 2)
-            return rtol, seconds, err
-    return None, float("nan"), float("nan")
+            return rtol, run, err
+    return None, None, float("nan")
 
 
 def kernel_alone(design, rig, sink_speed):
@@ -117,10 +122,7 @@ def main():
     # --- one drop -------------------------------------------------------------------------------
     simulate_drop(design, rig, **start)  # compile / load the kernels
     simulate_drop_reference(design, rig, **start, rtol=1e-6)
-    t_api, res = best(lambda: simulate_drop(design, "kang2021", **start), 30)
-    # one trace row only (1 Hz, t = 0 and 1 s): the kernel's steps and the Python around them
-    t_rowless, _ = best(lambda: simulate_drop(design, "kang2021", **start, sample_rate=1.0), 30)
-    t_kernel, _ = best(kernel_alone(design, rig, res.conditions["sink_speed"]), 30)
+    res = simulate_drop(design, "kang2021", **start)
     table = simulate_drops(design, rig, impact_energy=[1538.0], current=[0.0], workers=1)
     truth_df, _ = simulate_drop_reference(
         design, rig, **start, method="DOP853", rtol=1e-12, atol=1e-15, sample_rate=PEAK_SAMPLE_RATE
@@ -128,6 +130,21 @@ def main():
     truth = ref_values(truth_df)
     err_api = np.max(np.abs(our_values(res.summary) / truth - 1))
     err_batch = np.max(np.abs(our_values(table.iloc[0]) / truth - 1))
+    methods = ("LSODA", "DOP853", "Radau")
+    matched = [
+        equal_accuracy_ivp(design, rig, max(err_api, 1e-9), truth, method, **start)
+        for method in methods
+    ]
+    ours = [
+        lambda: simulate_drop(design, "kang2021", **start),
+        # one trace row only (1 Hz, t = 0 and 1 s): the kernel's steps and the Python around them
+        lambda: simulate_drop(design, "kang2021", **start, sample_rate=1.0),
+        kernel_alone(design, rig, res.conditions["sink_speed"]),
+    ]
+    timed = best_alternating(
+        ours + [run for _, run, _ in matched], rounds=10, numbers=[6] * len(ours) + [1] * 3
+    )
+    (t_api, res), (t_rowless, _), (t_kernel, _) = timed[:3]
     print("\n1.0 s drop, 1538 J, 0 A")
     print(
         f"  simulate_drop (mean step {res.summary['time_step [s]'] * 1e6:.0f} us, trace at 5 kHz, "
@@ -144,16 +161,17 @@ def main():
         f"({'equal to the single run bit for bit' if same else 'NOT equal to the single run'})"
     )
     ivp = {}
-    for method in ("LSODA", "DOP853", "Radau"):
-        rtol, seconds, err = equal_accuracy_ivp(
-            design, rig, max(err_api, 1e-9), truth, method, **start
-        )
+    for method, (rtol, _run, err), (seconds, _) in zip(methods, matched, timed[3:]):
         ivp[method] = seconds
         print(
-            f"  solve_ivp {method} at equal accuracy (rtol {rtol:g}, error {err:.1e}): "
-            f"{seconds * 1e3:.1f} ms -> ratio {seconds / t_api:.0f}x (API), "
-            f"{seconds / t_kernel:.0f}x (kernel)"
+            f"  solve_ivp {method} at equal accuracy (rtol {rtol:g}, error {err:.1e}), best of "
+            f"10 alternating with ours: {seconds * 1e3:.1f} ms -> ratio {seconds / t_api:.0f}x "
+            f"(API), {seconds / t_kernel:.0f}x (kernel)"
         )
+
+    if "--single" in sys.argv[1:]:
+        print(f"load average now {load()}")
+        return
 
     # --- 10,000 drops ---------------------------------------------------------------------------
     n = 10_000
@@ -184,8 +202,8 @@ def main():
         )
         e = max(np.max(np.abs(ours / tr - 1)), 1e-9)
         our_errors.append(e)
-        rtol, seconds, err = equal_accuracy_ivp(design, r, e, tr, "DOP853", **cond)
-        ivp_times.append(seconds)
+        rtol, run, err = equal_accuracy_ivp(design, r, e, tr, "DOP853", **cond)
+        ivp_times.append(best(run, 5)[0])
         ivp_errors.append(err)
     per_drop_ivp = float(np.mean(ivp_times))
     print(f"\n{n} drops (random sink speed, sprung mass, current; 1.0 s each), load {load()}")
