@@ -1161,6 +1161,46 @@ def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
     return row
 
 
+#: Rejected attempts in a row that may be shortened to end at a contact (:func:`contact_fraction`)
+#: before the step falls back to the error's own reduction.
+CONTACT_LANDINGS = 4
+
+#: A step shortened to a contact ends this fraction of itself before the estimated crossing.
+CONTACT_MARGIN = 1e-3
+
+
+@jitable
+def contact_fraction(y, f0, y1, f1, h, stroke_limit):
+    """The fraction theta of the step of size ``h`` from (``y``, rates ``f0``) to (``y1``,
+    ``f1``) at which the stroke first crosses an end stop (s = 0 or s = s_lim) or the tire
+    touches down or lifts off (x_u = 0), on the step's cubic Hermite interpolant (bisection, to
+    2^-30 of the step); 2 if none of them crosses. The forces have a kink there (a contact
+    force starts from zero with a slope), which a Dormand-Prince step across it resolves only
+    to first or second order: :func:`integrate_adaptive` ends a rejected step that crosses one
+    just before it instead of shrinking it by the error's fifth-order rule."""
+    best = 2.0
+    for c in range(3):
+        if c == 2:
+            q0, d0, q1, d1, level = y[2], f0[2], y1[2], f1[2], 0.0
+        else:
+            q0, d0 = y[0] - y[2], f0[0] - f0[2]
+            q1, d1 = y1[0] - y1[2], f1[0] - f1[2]
+            level = 0.0 if c == 0 else stroke_limit
+        side = q0 > level
+        if side == (q1 > level):
+            continue
+        lo, hi = 0.0, 1.0
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            h00, h10, h01, h11 = hermite_weights(mid)
+            if (h00 * q0 + h10 * h * d0 + h01 * q1 + h11 * h * d1 > level) == side:
+                lo = mid
+            else:
+                hi = mid
+        best = min(best, lo)
+    return best
+
+
 @jitable
 def integrate_adaptive(
     y0,
@@ -1182,7 +1222,11 @@ def integrate_adaptive(
     control (:func:`dp_attempt`, local error per step below ``rtol`` of each state plus its scale:
     stroke limit, touchdown speed, current range, impact energy). The step shrinks by itself where
     the forces bend sharply (end-stop and tire contacts, stroke reversals through the smoothed
-    jump) and grows in between, up to ``h_max``.
+    jump) and grows in between, up to ``h_max``. A rejected step that crosses a contact is
+    shortened to end just before it (:func:`contact_fraction`, at most
+    :data:`CONTACT_LANDINGS` times in a row): the fifth-order shrink rule assumes an error
+    that falls as h^5, which across a contact's kink it does not (it took chains of up to 15
+    rejections there; 108 of 665 attempts in the 1538 J drop, 62 of 616 with the landing).
 
     Peaks and energies are observed at every accepted step, and a peak between steps (the
     bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
@@ -1234,6 +1278,8 @@ def integrate_adaptive(
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
+    limit = prm["stroke_limit"]
+    landings = 0
     while status == STATUS_OK and t < end:
         if steps >= max_steps:
             status = STATUS_NONFINITE
@@ -1244,13 +1290,20 @@ def integrate_adaptive(
         )
         if not err <= 1.0:
             summary["rejected_steps"] += 1.0
+            theta = 2.0
             if err == np.inf:
                 h *= 0.25
-            else:
+            elif landings < CONTACT_LANDINGS and crosses_contact(y, y_new, limit):
+                theta = contact_fraction(y, stages[0], y_new, stages[6], h, limit)
+            if theta < 0.99:  # end just before the contact
+                landings += 1
+                h *= max(theta * (1.0 - CONTACT_MARGIN), 1e-6)
+            elif err != np.inf:
                 h *= max(0.2, 0.9 * err**-0.2)
             if h < MIN_ADAPTIVE_STEP:
                 status = STATUS_GAS_COLLAPSE if err == np.inf else STATUS_NONFINITE
             continue
+        landings = 0
         t_new = t + h if duration - t - h > 1e-12 * duration else duration
         if row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
             row = step_rows(
