@@ -1127,6 +1127,49 @@ def test_batch_threads_default_to_the_free_cores(monkeypatch):
         batch._worker_count(0, 10_000)
 
 
+@given(
+    s0=st.floats(0.05, 0.17),
+    v=st.floats(0.1, 5.0),
+    a=st.floats(-50.0, 50.0),
+    h=st.floats(1e-5, 5e-3),
+)
+def test_contact_fraction_finds_the_crossing(s0, v, a, h):
+    """Issue 14: the adaptive step ends a rejected step that crosses a contact just before it, at
+    the crossing ``contact_fraction`` finds on the step's cubic Hermite interpolant. A stroke
+    s = s0 + v t + a t^2 / 2 (cubic Hermite reproduces it exactly) crosses the 0.18 m stroke
+    limit at the root of the quadratic: found to 1e-8 of the step; a step that stays below it,
+    and a tire that stays on the ground, give 2 (no crossing); of two crossings (the tire lifts
+    off earlier) the earlier one."""
+    from mrshock.droptest import dynamics as dy
+
+    limit = 0.18
+    disc = v * v + 2.0 * a * (limit - s0)
+    if disc < 0:
+        return
+    t_c = 2.0 * (limit - s0) / (v + math.sqrt(disc))  # the first root, stable for any a
+
+    def state(t, xu, vu):
+        y = np.zeros(dy.N_STATE)
+        f = np.zeros(dy.N_STATE)
+        y[0], f[0] = s0 + v * t + 0.5 * a * t * t + xu, v + a * t + vu
+        y[2], f[2] = xu, vu
+        return y, f
+
+    y, f0 = state(0.0, 0.01, 0.0)
+    s_end = s0 + v * h + 0.5 * a * h * h
+    if t_c < h and s_end > limit:
+        y1, f1 = state(h, 0.01, 0.0)
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == pytest.approx(t_c / h, abs=1e-8)
+    elif t_c > h:
+        y1, f1 = state(h, 0.01, 0.0)
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == 2.0
+    # the tire lifts off at t = h / 4 (x_u = 0.01 (1 - 4 t / h), linear): the earlier crossing
+    y, f0 = state(0.0, 0.01, -0.04 / h)
+    y1, f1 = state(h, -0.03, -0.04 / h)
+    if t_c > 0.25 * h:
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == pytest.approx(0.25, abs=1e-8)
+
+
 def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
     """Issue 14: the adaptive run's trace rows are evaluated after the steps, all rows at once
     (numpy's vectorised tanh and powers, then one compiled pass: ``trace_from_states``). Every

@@ -1161,11 +1161,20 @@ def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
     return row
 
 
+#: The first adaptive step is this fraction of ``h0`` (the stable step): a drop starts on the
+#: tire's contact (x_u = 0 at touchdown, the force k d^p with p = 1.2 bending without bound),
+#: where the error does not fall as h^5. From 1e-6 of the step the controller's growth (at most
+#: 5x per step) reaches it in about 9 accepted steps, where shrinking from it took 12
+#: rejections (1538 J drop) and left most of the run's error on the dissipated energies.
+START_STEP_FRACTION = 1e-6
+
 #: Rejected attempts in a row that may be shortened to end at a contact (:func:`contact_fraction`)
 #: before the step falls back to the error's own reduction.
 CONTACT_LANDINGS = 4
 
-#: A step shortened to a contact ends this fraction of itself before the estimated crossing.
+#: A step shortened to a contact ends this fraction of itself before the estimated crossing; a
+#: crossing within this fraction of the step's start (a run that starts on a contact, or a
+#: step that follows a landing) is left to the error's own reduction.
 CONTACT_MARGIN = 1e-3
 
 
@@ -1270,7 +1279,7 @@ def integrate_adaptive(
     row = 0
     max_res = 0.0
     t = 0.0
-    h = min(h0, h_max)
+    h = min(h0, h_max) * START_STEP_FRACTION
     steps = 0
     if status == STATUS_OK and n_rows > 0:
         for j in range(N_STATE):
@@ -1295,9 +1304,9 @@ def integrate_adaptive(
                 h *= 0.25
             elif landings < CONTACT_LANDINGS and crosses_contact(y, y_new, limit):
                 theta = contact_fraction(y, stages[0], y_new, stages[6], h, limit)
-            if theta < 0.99:  # end just before the contact
+            if CONTACT_MARGIN < theta < 0.99:  # end just before the contact (not at the start)
                 landings += 1
-                h *= max(theta * (1.0 - CONTACT_MARGIN), 1e-6)
+                h *= theta * (1.0 - CONTACT_MARGIN)
             elif err != np.inf:
                 h *= max(0.2, 0.9 * err**-0.2)
             if h < MIN_ADAPTIVE_STEP:
