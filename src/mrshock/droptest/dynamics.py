@@ -1235,7 +1235,7 @@ def integrate_adaptive(
     shortened to end just before it (:func:`contact_fraction`, at most
     :data:`CONTACT_LANDINGS` times in a row): the fifth-order shrink rule assumes an error
     that falls as h^5, which across a contact's kink it does not (it took chains of up to 15
-    rejections there; 108 of 665 attempts in the 1538 J drop, 62 of 616 with the landing).
+    rejections there; 665 attempts, 108 rejected, in the 1538 J drop, 619 and 65 with it).
 
     Peaks and energies are observed at every accepted step, and a peak between steps (the
     bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
