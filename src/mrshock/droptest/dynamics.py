@@ -1304,7 +1304,8 @@ def integrate_adaptive(
                 h *= 0.25
             elif landings < CONTACT_LANDINGS and crosses_contact(y, y_new, limit):
                 theta = contact_fraction(y, stages[0], y_new, stages[6], h, limit)
-            if CONTACT_MARGIN < theta < 0.99:  # end just before the contact (not at the start)
+            # end just before the contact (not at the step's start, nor below 1e-8 s)
+            if CONTACT_MARGIN < theta < 0.99 and h * theta >= 100.0 * MIN_ADAPTIVE_STEP:
                 landings += 1
                 h *= theta * (1.0 - CONTACT_MARGIN)
             elif err != np.inf:
