@@ -465,6 +465,27 @@ def test_far23_formulas_worked_numbers():
     assert reserve_sink_speed_far23_727(2.0) == pytest.approx(2.4)
 
 
+@given(
+    h=st.floats(0.0, 1.0),
+    d=st.floats(0.0, 0.5),
+    lift=st.floats(0.0, 1.0),
+)
+def test_far23_weight_ratio_floats_equal_arrays(h, d, lift):
+    """23.725(b)'s W_e / W: Python floats (one drop's summary, no arrays made) give the bits of
+    the array path (a batch), in [1 - L, 1] (the ratio is a weighted mean of 1 and 1 - L), and
+    a negative height is refused in both."""
+    from mrshock.droptest.far23 import effective_weight_ratio
+
+    scalar = effective_weight_ratio(h, d, lift)
+    array = effective_weight_ratio(np.array([h, h]), np.array([d, d]), lift)
+    assert type(scalar) is float
+    assert np.array_equal(array, [scalar, scalar])
+    assert 1.0 - lift - 1e-15 <= scalar <= 1.0 + 1e-15
+    for bad in (-1e-3, np.array([h, -1e-3])):
+        with pytest.raises(InputError, match="drop_height"):
+            effective_weight_ratio(bad, d, lift)
+
+
 def test_far23_load_factor_and_pass_fail_from_the_rule(design, rig):
     """14 CFR 23.725(e), computed here from the trace: n = n_j W_e / W + L with n_j the peak
     sprung deceleration in g plus 1 and W_e / W = (h + (1 - L) d) / (h + d) of 23.725(b), h the
@@ -1104,6 +1125,49 @@ def test_batch_threads_default_to_the_free_cores(monkeypatch):
         assert batch._worker_count(3, 10_000) == 3
     with pytest.raises(InputError, match="workers"):
         batch._worker_count(0, 10_000)
+
+
+@given(
+    s0=st.floats(0.05, 0.17),
+    v=st.floats(0.1, 5.0),
+    a=st.floats(-50.0, 50.0),
+    h=st.floats(1e-5, 5e-3),
+)
+def test_contact_fraction_finds_the_crossing(s0, v, a, h):
+    """Issue 14: the adaptive step ends a rejected step that crosses a contact just before it, at
+    the crossing ``contact_fraction`` finds on the step's cubic Hermite interpolant. A stroke
+    s = s0 + v t + a t^2 / 2 (cubic Hermite reproduces it exactly) crosses the 0.18 m stroke
+    limit at the root of the quadratic: found to 1e-8 of the step; a step that stays below it,
+    and a tire that stays on the ground, give 2 (no crossing); of two crossings (the tire lifts
+    off earlier) the earlier one."""
+    from mrshock.droptest import dynamics as dy
+
+    limit = 0.18
+    disc = v * v + 2.0 * a * (limit - s0)
+    if disc < 0:
+        return
+    t_c = 2.0 * (limit - s0) / (v + math.sqrt(disc))  # the first root, stable for any a
+
+    def state(t, xu, vu):
+        y = np.zeros(dy.N_STATE)
+        f = np.zeros(dy.N_STATE)
+        y[0], f[0] = s0 + v * t + 0.5 * a * t * t + xu, v + a * t + vu
+        y[2], f[2] = xu, vu
+        return y, f
+
+    y, f0 = state(0.0, 0.01, 0.0)
+    s_end = s0 + v * h + 0.5 * a * h * h
+    if t_c < h and s_end > limit:
+        y1, f1 = state(h, 0.01, 0.0)
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == pytest.approx(t_c / h, abs=1e-8)
+    elif t_c > h:
+        y1, f1 = state(h, 0.01, 0.0)
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == 2.0
+    # the tire lifts off at t = h / 4 (x_u = 0.01 (1 - 4 t / h), linear): the earlier crossing
+    y, f0 = state(0.0, 0.01, -0.04 / h)
+    y1, f1 = state(h, -0.03, -0.04 / h)
+    if t_c > 0.25 * h:
+        assert dy.contact_fraction(y, f0, y1, f1, h, limit) == pytest.approx(0.25, abs=1e-8)
 
 
 def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):

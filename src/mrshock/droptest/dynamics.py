@@ -1161,6 +1161,55 @@ def step_rows(row_states, row, sample_period, t, h, t_new, y, f0, y1, f1):
     return row
 
 
+#: The first adaptive step is this fraction of ``h0`` (the stable step): a drop starts on the
+#: tire's contact (x_u = 0 at touchdown, the force k d^p with p = 1.2 bending without bound),
+#: where the error does not fall as h^5. From 1e-6 of the step the controller's growth (at most
+#: 5x per step) reaches it in about 9 accepted steps, where shrinking from it took 12
+#: rejections (1538 J drop) and left most of the run's error on the dissipated energies.
+START_STEP_FRACTION = 1e-6
+
+#: Rejected attempts in a row that may be shortened to end at a contact (:func:`contact_fraction`)
+#: before the step falls back to the error's own reduction.
+CONTACT_LANDINGS = 4
+
+#: A step shortened to a contact ends this fraction of itself before the estimated crossing; a
+#: crossing within this fraction of the step's start (a run that starts on a contact, or a
+#: step that follows a landing) is left to the error's own reduction.
+CONTACT_MARGIN = 1e-3
+
+
+@jitable
+def contact_fraction(y, f0, y1, f1, h, stroke_limit):
+    """The fraction theta of the step of size ``h`` from (``y``, rates ``f0``) to (``y1``,
+    ``f1``) at which the stroke first crosses an end stop (s = 0 or s = s_lim) or the tire
+    touches down or lifts off (x_u = 0), on the step's cubic Hermite interpolant (bisection, to
+    2^-30 of the step); 2 if none of them crosses. The forces have a kink there (a contact
+    force starts from zero with a slope), which a Dormand-Prince step across it resolves only
+    to first or second order: :func:`integrate_adaptive` ends a rejected step that crosses one
+    just before it instead of shrinking it by the error's fifth-order rule."""
+    best = 2.0
+    for c in range(3):
+        if c == 2:
+            q0, d0, q1, d1, level = y[2], f0[2], y1[2], f1[2], 0.0
+        else:
+            q0, d0 = y[0] - y[2], f0[0] - f0[2]
+            q1, d1 = y1[0] - y1[2], f1[0] - f1[2]
+            level = 0.0 if c == 0 else stroke_limit
+        side = q0 > level
+        if side == (q1 > level):
+            continue
+        lo, hi = 0.0, 1.0
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            h00, h10, h01, h11 = hermite_weights(mid)
+            if (h00 * q0 + h10 * h * d0 + h01 * q1 + h11 * h * d1 > level) == side:
+                lo = mid
+            else:
+                hi = mid
+        best = min(best, lo)
+    return best
+
+
 @jitable
 def integrate_adaptive(
     y0,
@@ -1182,7 +1231,11 @@ def integrate_adaptive(
     control (:func:`dp_attempt`, local error per step below ``rtol`` of each state plus its scale:
     stroke limit, touchdown speed, current range, impact energy). The step shrinks by itself where
     the forces bend sharply (end-stop and tire contacts, stroke reversals through the smoothed
-    jump) and grows in between, up to ``h_max``.
+    jump) and grows in between, up to ``h_max``. A rejected step that crosses a contact is
+    shortened to end just before it (:func:`contact_fraction`, at most
+    :data:`CONTACT_LANDINGS` times in a row): the fifth-order shrink rule assumes an error
+    that falls as h^5, which across a contact's kink it does not (it took chains of up to 15
+    rejections there; 665 attempts, 108 rejected, in the 1538 J drop, 619 and 65 with it).
 
     Peaks and energies are observed at every accepted step, and a peak between steps (the
     bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
@@ -1226,7 +1279,7 @@ def integrate_adaptive(
     row = 0
     max_res = 0.0
     t = 0.0
-    h = min(h0, h_max)
+    h = min(h0, h_max) * START_STEP_FRACTION
     steps = 0
     if status == STATUS_OK and n_rows > 0:
         for j in range(N_STATE):
@@ -1234,6 +1287,8 @@ def integrate_adaptive(
         row = 1
     end = duration * (1.0 - 1e-12)
     t_prev = -1.0  # no step before the first: no parabola yet
+    limit = prm["stroke_limit"]
+    landings = 0
     while status == STATUS_OK and t < end:
         if steps >= max_steps:
             status = STATUS_NONFINITE
@@ -1244,13 +1299,21 @@ def integrate_adaptive(
         )
         if not err <= 1.0:
             summary["rejected_steps"] += 1.0
+            theta = 2.0
             if err == np.inf:
                 h *= 0.25
-            else:
+            elif landings < CONTACT_LANDINGS and crosses_contact(y, y_new, limit):
+                theta = contact_fraction(y, stages[0], y_new, stages[6], h, limit)
+            # end just before the contact (not at the step's start, nor below 1e-8 s)
+            if CONTACT_MARGIN < theta < 0.99 and h * theta >= 100.0 * MIN_ADAPTIVE_STEP:
+                landings += 1
+                h *= theta * (1.0 - CONTACT_MARGIN)
+            elif err != np.inf:
                 h *= max(0.2, 0.9 * err**-0.2)
             if h < MIN_ADAPTIVE_STEP:
                 status = STATUS_GAS_COLLAPSE if err == np.inf else STATUS_NONFINITE
             continue
+        landings = 0
         t_new = t + h if duration - t - h > 1e-12 * duration else duration
         if row < n_rows and row * sample_period <= t_new * (1.0 + 1e-12):
             row = step_rows(
@@ -1420,11 +1483,13 @@ def rates_vector(y, current_command, prm, k, tau_table, out):
 
 
 def rows_at_states(
-    times, states, command, jumps, gas_abs, tire_elastic, prm, k, tau_table, e0, out
+    times, states, command, jumps, gas_ratios, tire_powers, prm, k, tau_table, e0, out
 ):
     """Kernel: the trace ``out`` (:data:`N_TRACE` x rows, :func:`store_motion_columns`) at the
     states ``states`` (:data:`N_STATE` x rows) at ``times`` [s], given each row's transcendental
-    parts (:func:`row_transcendentals`) and the touchdown energy ``e0`` [J].
+    parts (:func:`row_transcendentals`: the smoothed jump [-], the gas's pressure ratio
+    (V_0 / V)^n [-], 0 where the gas volume collapsed, and the tire's d^p [m^p]) and the
+    touchdown energy ``e0`` [J].
 
     The same functions as a step's rates (:func:`strut_forces_at`, :func:`tire_force_from_elastic`,
     :func:`accelerations`, :func:`observed_gas_tire_energy`, :func:`energies_from`), branchless
@@ -1455,7 +1520,7 @@ def rows_at_states(
         prm["gravity"],
         prm["lift_fraction"],
     )
-    c_t, p_tire = prm["tire_damping"], prm["tire_exponent"]
+    c_t, p_tire, k_tire = prm["tire_damping"], prm["tire_exponent"], prm["tire_stiffness"]
     v0, p0 = prm["gas_volume"], prm["charge_pressure_absolute"]
     for j in range(n):  # forces (four loops of few stores each: LLVM vectorises them)
         xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
@@ -1464,7 +1529,7 @@ def rows_at_states(
             vs - vu,
             taus[j],
             jumps[j],
-            gas_abs[j],
+            select(gas_ratios[j] > 0.0, p0 * gas_ratios[j], -1.0),
             damper,
             d1,
             d2,
@@ -1477,14 +1542,18 @@ def rows_at_states(
             l_top,
             k,
         )
-        f_t, _f_t_el = tire_force_from_elastic(xu, vu, tire_elastic[j], c_t)
+        f_t, _f_t_el = tire_force_from_elastic(
+            xu, vu, select(xu > 0.0, k_tire * tire_powers[j], 0.0), c_t
+        )
         f_strut = f_d + f_gas + f_f + f_stop
         a_s, a_u = accelerations(f_strut, f_t, m_s, m_u, g, lift)
         store_force_columns(out, j, a_s, a_u, f_strut, f_d, f_gas, f_f, f_stop, f_t, dp, p_gauge)
     for j in range(n):  # energies
         xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
+        gas_abs = select(gas_ratios[j] > 0.0, p0 * gas_ratios[j], -1.0)
+        elastic = select(xu > 0.0, k_tire * tire_powers[j], 0.0)
         gas, tire = observed_gas_tire_energy(
-            xs - xu, xu, gas_abs[j] - p_atm, tire_elastic[j], n_gas, d2, p_atm, v0, p0, p_tire
+            xs - xu, xu, gas_abs - p_atm, elastic, n_gas, d2, p_atm, v0, p0, p_tire
         )
         gas = select(isothermal, gas_isothermal[j], gas)
         kin, pot, gas, tire, stop = energies_from(
@@ -1512,31 +1581,45 @@ def rows_at_states(
         )
 
 
+def row_bases(states, scale, volume, area, out):
+    """Kernel: the arguments of the trace rows' transcendental parts (:func:`row_transcendentals`)
+    into ``out`` (3 x rows), at the states ``states`` (:data:`N_STATE` x rows): s_dot / v_eps
+    [-] (``scale`` = v_eps [m/s] > 0; sgn(s_dot) for v_eps = 0), V_0 / V [-] (``volume`` V_0
+    [m^3], ``area`` A_2 [m^2], V = V_0 - A_2 s; 0 where V <= 0, the gas collapsed) and the tire
+    deflection max(x_u, 0) [m]: one pass of vector code where the numpy expressions took a
+    temporary array each."""
+    for j in range(states.shape[1]):
+        xs, vs, xu, vu = states[0, j], states[1, j], states[2, j], states[3, j]
+        sd = vs - vu
+        if scale > 0.0:
+            out[0, j] = sd / scale
+        else:
+            out[0, j] = select(sd > 0.0, 1.0, select(sd < 0.0, -1.0, 0.0))
+        v = volume - area * (xs - xu)
+        out[1, j] = select(v > 0.0, volume / v, 0.0)
+        out[2, j] = maximum(xu, 0.0)
+
+
 def row_transcendentals(states, prm):
-    """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as whole
-    arrays (numpy's vectorised tanh and power, a few ns per row where the scalar calls cost about
-    20 ns each): the smoothed jump tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`), the absolute
-    gas pressure [Pa] (:func:`gas_pressure_polytropic`, -1 where the gas volume collapsed) and the
-    tire's elastic force k d^p [N] (0 off the ground). They equal the scalar forms to a few
-    ulps (``test_trace_rows_equal_the_scalar_rates``)."""
-    xs, vs, xu, vu = states[0], states[1], states[2], states[3]
-    sd = vs - vu
+    """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as a
+    3 x rows array (numpy's vectorised tanh and power in place, a few ns per row where the
+    scalar calls cost about 20 ns each; their arguments by :func:`row_bases`): the smoothed jump
+    tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`; tanh is +-1 in double precision beyond
+    |x| = 19, as the scalar form's cut at 20), the gas's pressure ratio (V_0 / V)^n [-]
+    (:func:`gas_pressure_polytropic`; 0 where the gas volume collapsed) and the tire's d^p
+    [m^p] (0 off the ground). They equal the scalar forms to a few ulps
+    (``test_trace_rows_equal_the_scalar_rates``)."""
+    out = np.empty((3, states.shape[1]))
     scale = float(prm["smoothing_velocity"])
-    if scale > 0.0:
-        jump = np.where(np.abs(sd) > 20.0 * scale, np.copysign(1.0, sd), np.tanh(sd / scale))
-    else:
-        jump = np.sign(sd)
     d2 = float(prm["piston_outer_diameter"])
-    volume = float(prm["gas_volume"])
-    v = volume - math.pi / 4.0 * d2 * d2 * (xs - xu)
-    ok = v > 0.0
-    ratio = np.power(volume / np.where(ok, v, volume), float(prm["polytropic_exponent"]))
-    gas = np.where(ok, float(prm["charge_pressure_absolute"]) * ratio, -1.0)
-    elastic = float(prm["tire_stiffness"]) * np.power(
-        np.maximum(xu, 0.0), float(prm["tire_exponent"])
+    compile_kernel(row_bases, error_model="numpy")(
+        states, scale, float(prm["gas_volume"]), math.pi / 4.0 * d2 * d2, out
     )
-    tire = np.where(xu > 0.0, elastic, 0.0)
-    return jump, gas, tire
+    if scale > 0.0:
+        np.tanh(out[0], out=out[0])
+    np.power(out[1], float(prm["polytropic_exponent"]), out=out[1])
+    np.power(out[2], float(prm["tire_exponent"]), out=out[2])
+    return out
 
 
 def trace_from_states(times, states, command, prm, k, tau_table, e0):
