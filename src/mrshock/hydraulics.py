@@ -7,6 +7,7 @@ floats or numpy arrays alike, and the compiled valve kernel calls the same funct
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import NamedTuple
 
@@ -496,13 +497,16 @@ class ValveConstants(NamedTuple):
 
 
 def friction_factor_reynolds(design) -> float:
-    """f*Re used in Eq 10: the design's override, or Eq 12 from its radius ratio."""
+    """f*Re used in Eq 10: the design's override, or Eq 12 from its radius ratio (kept per radius
+    ratio: a fit's model evaluations build a design per parameter step with the same geometry,
+    and Eq 12's numpy evaluation costs 17 us a call)."""
     override = design.losses.friction_factor_reynolds
-    return (
-        override
-        if override is not None
-        else friction_factor_reynolds_eq12(design.geometry.radius_ratio)
-    )
+    return override if override is not None else _eq12_at(float(design.geometry.radius_ratio))
+
+
+@functools.lru_cache(maxsize=256)
+def _eq12_at(radius_ratio: float) -> float:
+    return friction_factor_reynolds_eq12(radius_ratio)
 
 
 def valve_coefficients(design, viscosity=None) -> dict[str, float]:

@@ -46,7 +46,6 @@ from .hydraulics import (
     valve_constants_rows,
 )
 from .inputs import (
-    LOSS_MODELS,
     MAX_STROKE_VELOCITY,
     finite_array,
     loss_model,
@@ -1065,11 +1064,12 @@ class _Valve:
         self.ref = weakref.ref(design)
         # a field from the geometry (circuit, fem) is evaluated on the design itself
         self.design = None if hasattr(design.field, "evaluate_float") else self.ref
-        self.constants = {m: valve_constants(design, m) for m in LOSS_MODELS}
+        #: loss model -> its :class:`ValveConstants` and their array, each computed on first use
+        #: (:meth:`load`: a fit's design per parameter step uses one loss model only)
+        self.constants, self.arrays = {}, {}
         #: (Herschel-Bulkley flow index n [-], the bypass's mean diameter D_b [m]) for the
         #: kernel; n = 1 is the paper's Bingham fluid (:func:`valve_point`)
         self.rheology = (float(design.fluid.flow_index), float(design.geometry.bypass_diameter))
-        self.arrays = {m: np.array(k, dtype=float) for m, k in self.constants.items()}
         #: Hook for a plastic viscosity that varies with the field: a function of the current
         #: I [A] (float or ndarray) giving mu [Pa s] of the same shape, or None for the fluid's
         #: constant mu. When set, the constants (C1, C4 and Eq 14's mu) follow each current: one
@@ -1095,6 +1095,13 @@ class _Valve:
         )
         self.laminar_speed = LAMINAR_REYNOLDS_LIMIT / re_per_speed * (1.0 - 1e-9)
         self.last = (math.nan, math.nan, None, None)
+
+    def load(self, losses: str) -> ValveConstants:
+        """The constants of loss model ``losses`` (InputError if it is none), computed and kept
+        in :attr:`constants` and :attr:`arrays`."""
+        k = self.constants[losses] = valve_constants(self.ref(), loss_model(losses))
+        self.arrays[losses] = np.array(k, dtype=float)
+        return k
 
     def yield_stress(self, current: float) -> float:
         """tau_y [Pa] at one float current [A]: :meth:`Design.yield_stress_at_current` by float
@@ -1268,7 +1275,7 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
     if type(design) is not Design:
         design = as_design(design)
     valve = _valve(design)
-    k = valve.constants.get(losses) or valve.constants[loss_model(losses)]
+    k = valve.constants.get(losses) or valve.load(losses)
     hook = valve.viscosity_at_current
     hb = valve.rheology[0] != 1.0  # Herschel-Bulkley: the compiled kernel only
     if type(stroke_velocity) in _FLOATS and type(current) in _FLOATS and out is None and not hb:
