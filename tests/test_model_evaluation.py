@@ -1,6 +1,7 @@
 """A model evaluation on a new design (a fit's parameter step) computes only what it uses, and the
 kept values are the ones computed afresh: the valve's constants per loss model on first use, Eq 12's
-f*Re per radius ratio."""
+f*Re per radius ratio; and the fitted model is per point, so that a bootstrap refit evaluates each
+distinct sample once."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from mrshock.hydraulics import (
     friction_factor_reynolds_eq12,
     valve_constants,
 )
+from mrshock.identification import pressure_model
 
 pytestmark = pytest.mark.filterwarnings("ignore::mrshock.errors.ModelRangeWarning")
 V = np.linspace(-2.0, 2.5, 41)
@@ -60,3 +62,22 @@ def test_kept_values_are_the_fresh_ones(base, losses, mu):
         wider.geometry.radius_ratio
     )
     assert friction_factor_reynolds(wider) != friction_factor_reynolds(d)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.floats(-3.0, 3.0), min_size=1, max_size=60),
+    st.integers(0, 2**32 - 1),
+    st.floats(0.1, 1.0),
+    st.floats(50.0, 500.0),
+)
+def test_the_model_is_per_point(kang, speeds, seed, mu, tau0):
+    """What lets a bootstrap refit run the model once per distinct sample: the fitted model's
+    value at a sample does not depend on which other samples are in the call (bit for bit)."""
+    v = np.asarray(speeds)
+    rows = np.random.default_rng(seed).integers(0, v.size, 2 * v.size)  # repeats, any order
+    x = np.array([mu, tau0])
+    whole = pressure_model(kang, ("mu", "tau0"), v, np.zeros(v.size))(x)
+    once, back = np.unique(rows, return_inverse=True)
+    part = pressure_model(kang, ("mu", "tau0"), v[once], np.zeros(once.size))(x)
+    assert np.array_equal(part[back], whole[rows])

@@ -431,8 +431,11 @@ def identify(
         j_fit = forward_difference(lambda x: model(x) - meas, x_fit, r_fit, lo, hi)
 
     def refit(sel):
-        f, m = pressure_model(design, names, v[sel], cur[sel], losses), meas[sel]
-        fun, jac = warm_problem(lambda x: f(x) - m, x_fit, r_fit[sel], j_fit[sel], lo, hi)
+        # a resample repeats the blocks drawn twice or more: the model runs on each sample once
+        # (its values are per point, so the repeated rows are the same numbers)
+        rows, back = np.unique(sel, return_inverse=True)
+        f, m = pressure_model(design, names, v[rows], cur[rows], losses), meas[sel]
+        fun, jac = warm_problem(lambda x: f(x)[back] - m, x_fit, r_fit[sel], j_fit[sel], lo, hi)
         return least_squares(fun, x_fit, jac=jac, max_nfev=50, method="trf", **options).x
 
     boot = block_bootstrap(
