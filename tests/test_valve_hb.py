@@ -422,3 +422,47 @@ def test_bad_points_are_named_on_the_herschel_bulkley_path(kang):
             mrshock.pressure_drop(d, v, 0.5)
     with pytest.raises(mrshock.errors.RangeError, match="current"):
         mrshock.flow_split(d, 1.0, 1.6)
+
+
+def test_rebound_split_solves_for_the_path_that_really_carries_less(kang):
+    """Regression (found by hypothesis): at n = 0.2 Eq 24's Bingham root says the orifice carries
+    most of the rebound flow where the Herschel-Bulkley split gives it almost none; solving for the
+    bypass's flow then left the orifice's as |Q| - u, which cancels, and the bypass's drop at its
+    flow missed P1 - P2 by 3.0e-11. The path is chosen from the drops at an even split now: both
+    paths drop the same pressure to rounding."""
+    d = kang.updated(
+        {
+            "fluid.flow_index": 0.2,
+            "geometry.orifice_diameter": 0.03931214800216248,
+            "geometry.orifice_gap": 0.0009376729072340475,
+            "geometry.bypass_diameter": 0.043990583542447954,
+            "geometry.bypass_gap": 0.0006579519045161406,
+            "geometry.valve_length": 0.0832770911251982,
+            "geometry.entry_length": 0.05154939346805513,
+            "geometry.strut_inner_diameter": 0.044648535446964094,
+            "geometry.piston_outer_diameter": 0.04018368190226768,
+            "geometry.pole_lengths": [0.013652832408283024, 0.002779, 0.00421305452032475],
+            "geometry.coil.count": 2,
+            "geometry.coil.turns": 240,
+            "geometry.coil.inner_diameter": 0.0205626943754772,
+        }
+    )
+    k = valve_constants(d, "total")
+    g = d.geometry
+    tau = float(d.yield_stress_at_current(0.375))
+    y_o = orifice_yield_drop(tau, k.tau0, k.t_o, k.sum_Lp, k.L)
+    y_b = bypass_yield_drop(k.tau0, k.t_b, k.L)
+    checked = 0
+    for x in -np.geomspace(1e-4, 3.0, 300):
+        dp, qo = valve_point_herschel_bulkley(float(x), tau, k, 0.2, g.bypass_diameter)
+        q = flow_rate_eq5(k.D1, float(x))
+        if qo == 0.0 or qo == q:
+            continue
+        g_b = herschel_bulkley_path_drop(
+            k.C4, k.C5, qo - q, y_b, k.mu, g.bypass_diameter, k.t_b, 0.2
+        )
+        g_o = herschel_bulkley_path_drop(k.C1, k.C3, -qo, y_o, k.mu, k.D_o, k.t_o, 0.2)
+        assert g_b[0] == pytest.approx(-dp, rel=1e-13)
+        assert g_o[0] == pytest.approx(-dp, rel=1e-13)
+        checked += 1
+    assert checked > 50

@@ -789,8 +789,9 @@ def valve_point_herschel_bulkley(stroke_velocity, yield_stress, k, flow_index, b
       (:func:`herschel_bulkley_path_drop` gives the slopes; the difference of the two drops is
       increasing in the unknown, so the bracket always holds the one root), from Eq 24's Bingham
       root, to a relative step of 1e-15. The unknown is the flow of the path that carries less
-      (as Eq 24's root says), so that it is found to that relative step however small it is;
-      dP is taken on the other path, as in :func:`valve_point`.
+      (the two drops at an even split say which; Eq 24's Bingham root can name the other path
+      at n != 1), so that it is found to that relative step however small it is; dP is taken on
+      the other path, as in :func:`valve_point`.
 
     At n = 1 this is the paper's model to rounding; the public functions use :func:`valve_point`
     there (bit for bit today's numbers).
@@ -818,10 +819,17 @@ def valve_point_herschel_bulkley(stroke_velocity, yield_stress, k, flow_index, b
     )[0]
     if all_orifice <= y_b:  # the bypass blocked
         return -all_orifice, q
-    # unknown: the flow u of the path that carries less (Bingham's root, Eq 24, tells which), so
-    # that it is found to a relative step however small it is; the other path carries |Q| - u
+    # unknown: the flow u of the path that carries less, so that it is found to a relative step
+    # however small it is; the other path carries |Q| - u. Which path that is: the drops at an
+    # even split tell (the difference is increasing in the orifice's flow); Bingham's root, Eq
+    # 24, can name the other path at n != 1 (then |Q| - u cancels), so it is the start only
+    half = 0.5 * total
+    g_half_o = herschel_bulkley_path_drop(k.C1, k.C3, half, y_o, k.mu, k.D_o, k.t_o, flow_index)
+    g_half_b = herschel_bulkley_path_drop(
+        k.C4, k.C5, half, y_b, k.mu, bypass_diameter, k.t_b, flow_index
+    )
+    small_bypass = g_half_o[0] < g_half_b[0]
     x = -orifice_flow_rebound_eq24(k.C1, k.C3, k.C4, k.C5, q, y_o - y_b)
-    small_bypass = x > 0.5 * total
     if small_bypass:
         c_s, m_s, y_s, d_s, t_s = k.C4, k.C5, y_b, bypass_diameter, k.t_b
         c_l, m_l, y_l, d_l, t_l = k.C1, k.C3, y_o, k.D_o, k.t_o
@@ -830,9 +838,9 @@ def valve_point_herschel_bulkley(stroke_velocity, yield_stress, k, flow_index, b
         c_s, m_s, y_s, d_s, t_s = k.C1, k.C3, y_o, k.D_o, k.t_o
         c_l, m_l, y_l, d_l, t_l = k.C4, k.C5, y_b, bypass_diameter, k.t_b
         u = x
-    lo, hi = 0.0, total
+    lo, hi = 0.0, half
     if not lo < u < hi:
-        u = 0.5 * total
+        u = 0.5 * half
     for _ in range(200):
         g_s, slope_s = herschel_bulkley_path_drop(c_s, m_s, u, y_s, k.mu, d_s, t_s, flow_index)
         g_l, slope_l = herschel_bulkley_path_drop(
