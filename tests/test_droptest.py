@@ -1232,3 +1232,38 @@ def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
             else:
                 np.testing.assert_allclose(got, want, rtol=0, atol=1e-13 * np.max(np.abs(want)))
         assert max_res == np.max(np.abs(rows[-1]))
+
+
+def test_scratch_reuse_leaves_results_independent(design, rig, paper_drop):
+    """Issue 14: the adaptive run's intermediates (the rows' states and transcendental parts)
+    live in per-thread scratch memory reused across calls (``dynamics.scratch``). A drop's
+    trace and summary are the same bit for bit whatever ran before it (a longer run, a shorter
+    one, a drop on another thread at the same time), and a returned trace is not touched by
+    later runs."""
+    import threading
+
+    before = paper_drop.trace.to_numpy().copy()
+    start = {"impact_energy": 1538.0, "current": 0.0}
+    others = [
+        simulate_drop(design, rig, impact_energy=900.0, current=1.0, duration=1.5),
+        simulate_drop(design, rig, impact_energy=2000.0, current=0.5, duration=0.3),
+    ]
+    again = simulate_drop(design, rig, **start)
+    np.testing.assert_array_equal(paper_drop.trace.to_numpy(), before)
+    np.testing.assert_array_equal(again.trace.to_numpy(), before)
+    assert again.summary == paper_drop.summary
+    assert not np.array_equal(others[1].trace.to_numpy()[:, 1], before[: len(others[1].trace), 1])
+
+    results = [None] * 4
+
+    def work(j):
+        results[j] = simulate_drop(design, rig, **start, duration=1.0 + 0.25 * j).trace.to_numpy()
+
+    threads = [threading.Thread(target=work, args=(j,)) for j in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for j, got in enumerate(results):
+        alone = simulate_drop(design, rig, **start, duration=1.0 + 0.25 * j).trace.to_numpy()
+        np.testing.assert_array_equal(got, alone)

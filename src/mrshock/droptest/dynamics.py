@@ -37,6 +37,7 @@ Controllers compute I_cmd once per step (zero-order hold at the step rate).
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 
@@ -1600,16 +1601,35 @@ def row_bases(states, scale, volume, area, out):
         out[2, j] = maximum(xu, 0.0)
 
 
+#: Per-thread scratch memory of the trace rows' intermediates (:func:`scratch`).
+_SCRATCH = threading.local()
+
+
+def scratch(name, rows, count):
+    """A C-contiguous ``count`` x ``rows`` float64 scratch array of this thread, kept across calls
+    under ``name`` (grown when too small; its contents are left over from the last use). A
+    drop's intermediates (the rows' states, their transcendental parts) live in it instead of
+    fresh arrays: fresh memory the allocator took from the OS costs a page fault per 4 kB on
+    first touch, 0.8 us each here (a 5 kHz, 1.0 s drop's 0.6 MB of intermediates: ~0.12 ms).
+    Not for what a result keeps."""
+    buf = getattr(_SCRATCH, name, None)
+    if buf is None or buf.size < rows * count:
+        buf = np.empty(max(rows * count, 1))
+        setattr(_SCRATCH, name, buf)
+    return buf[: rows * count].reshape(count, rows)
+
+
 def row_transcendentals(states, prm):
     """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as a
-    3 x rows array (numpy's vectorised tanh and power in place, a few ns per row where the
-    scalar calls cost about 20 ns each; their arguments by :func:`row_bases`): the smoothed jump
-    tanh(s_dot / v_eps) [-] (:func:`smoothed_sign`; tanh is +-1 in double precision beyond
-    |x| = 19, as the scalar form's cut at 20), the gas's pressure ratio (V_0 / V)^n [-]
+    3 x rows array (this thread's :func:`scratch`, valid until its next call; numpy's
+    vectorised tanh and power in place, a few ns per row where the scalar calls cost about
+    20 ns each; their arguments by :func:`row_bases`): the smoothed jump tanh(s_dot / v_eps)
+    [-] (:func:`smoothed_sign`; tanh is +-1 in double precision beyond |x| = 19, as the scalar
+    form's cut at 20), the gas's pressure ratio (V_0 / V)^n [-]
     (:func:`gas_pressure_polytropic`; 0 where the gas volume collapsed) and the tire's d^p
     [m^p] (0 off the ground). They equal the scalar forms to a few ulps
     (``test_trace_rows_equal_the_scalar_rates``)."""
-    out = np.empty((3, states.shape[1]))
+    out = scratch("transcendentals", states.shape[1], 3)
     scale = float(prm["smoothing_velocity"])
     d2 = float(prm["piston_outer_diameter"])
     compile_kernel(row_bases, error_model="numpy")(

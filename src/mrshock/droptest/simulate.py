@@ -197,7 +197,7 @@ def simulate_drop(
         # the explicit step's stability bounds the adaptive one too: refuse the same rigs
         check_run_size(design, rig, losses, dt_target, duration, sample_rate)
         n_rows = math.floor(duration * sample_rate * (1.0 + 1e-12)) + 1
-        states = np.empty((dy.N_STATE, n_rows))  # the kernel writes states[:, :returned]
+        states = dy.scratch("states", n_rows, dy.N_STATE)  # the kernel writes [:, :returned]
         rows = compile_kernel(dy.run_adaptive)(
             y0,
             duration,
