@@ -1484,13 +1484,13 @@ def rates_vector(y, current_command, prm, k, tau_table, out):
 
 
 def rows_at_states(
-    times, states, command, jumps, gas_ratios, tire_powers, prm, k, tau_table, e0, out
+    times, states, command, jumps, gas_ratios, tire_powers, prm, k, tau_table, e0, work, out
 ):
     """Kernel: the trace ``out`` (:data:`N_TRACE` x rows, :func:`store_motion_columns`) at the
     states ``states`` (:data:`N_STATE` x rows) at ``times`` [s], given each row's transcendental
     parts (:func:`row_transcendentals`: the smoothed jump [-], the gas's pressure ratio
     (V_0 / V)^n [-], 0 where the gas volume collapsed, and the tire's d^p [m^p]) and the
-    touchdown energy ``e0`` [J].
+    touchdown energy ``e0`` [J]; ``work``: 2 x rows scratch (overwritten).
 
     The same functions as a step's rates (:func:`strut_forces_at`, :func:`tire_force_from_elastic`,
     :func:`accelerations`, :func:`observed_gas_tire_energy`, :func:`energies_from`), branchless
@@ -1499,13 +1499,14 @@ def rows_at_states(
     of at most ten stores each (LLVM left a loop of eleven scalar): the trace's 5001 rows take
     0.06 ms (12 ns a row, the loops vector code) where a row by :func:`state_rates` cost 83 ns."""
     n = times.shape[0]
-    taus = np.empty(n)
+    taus = work[0]
     cur0, cur_step = prm["table_current_start"], prm["table_current_step"]
     for j in range(n):
         taus[j] = yield_stress_from_table(states[4, j], tau_table, cur0, cur_step)
     n_gas = prm["polytropic_exponent"]
     isothermal = abs(n_gas - 1.0) < 1e-12
-    gas_isothermal = np.zeros(n)  # p_0 V_0 ln(V_0 / V) - p_atm A_2 s, a logarithm: the scalar form
+    gas_isothermal = work[1]  # p_0 V_0 ln(V_0 / V) - p_atm A_2 s, a logarithm: the scalar form
+    gas_isothermal[:] = 0.0
     if isothermal:
         for j in range(n):
             gas_isothermal[j] = mechanical_energy(
@@ -1649,11 +1650,13 @@ def trace_from_states(times, states, command, prm, k, tau_table, e0):
     transcendental parts as whole arrays (:func:`row_transcendentals`), then one compiled,
     vectorised pass (:func:`rows_at_states`). Returns (trace, largest |energy residual| [J] of
     its rows)."""
-    out = np.empty((N_TRACE, times.shape[0]))
-    if times.shape[0] == 0:
+    n = times.shape[0]
+    out = np.empty((N_TRACE, n))
+    if n == 0:
         return out, 0.0
     jump, gas, tire = row_transcendentals(states, prm)
+    work = scratch("rows", n, 2)
     compile_kernel(rows_at_states, error_model="numpy")(
-        times, states, command, jump, gas, tire, prm, k, tau_table, e0, out
+        times, states, command, jump, gas, tire, prm, k, tau_table, e0, work, out
     )
     return out, float(np.max(np.abs(out[N_TRACE - 1])))
