@@ -107,6 +107,30 @@ def kernel_alone(design, rig, sink_speed):
     return call
 
 
+def cold_memory(call, repeat=20):
+    """Best time [s] of ``call`` right after glibc's malloc_trim(0) (its arrays then come as
+    fresh pages, a fault each on first touch, as after other work freed memory), and the fewest
+    page faults of a call; None off glibc."""
+    import ctypes
+    import resource
+    import time
+
+    try:
+        trim = ctypes.CDLL("libc.so.6").malloc_trim
+    except (OSError, AttributeError):
+        return None
+    best_t, faults = float("inf"), None
+    for _ in range(repeat):
+        trim(0)
+        f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        t0 = time.perf_counter()
+        call()
+        best_t = min(best_t, time.perf_counter() - t0)
+        f = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0
+        faults = f if faults is None else min(faults, f)
+    return best_t, faults
+
+
 def load():
     with open("/proc/loadavg") as f:
         return " ".join(f.read().split()[:3])
@@ -155,6 +179,12 @@ def main():
         f"{(t_api - t_rowless) * 1e3:.2f} ms, Python set-up and result "
         f"{(t_rowless - t_kernel) * 1e3:.2f} ms"
     )
+    cold = cold_memory(lambda: simulate_drop(design, "kang2021", **start))
+    if cold is not None:
+        print(
+            f"    on memory the allocator gave back to the OS (malloc_trim before each call, best "
+            f"of 20): {cold[0] * 1e3:.2f} ms, {cold[1]} page faults, {cold[0] / t_api:.2f}x warm"
+        )
     same = np.array_equal(our_values(table.iloc[0]), our_values(res.summary))
     print(
         f"  the same drop in a batch: max rel. error {err_batch:.1e} "
