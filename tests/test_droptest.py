@@ -1236,7 +1236,8 @@ def test_trace_rows_equal_the_scalar_rates(design, rig, paper_drop):
 
 def test_scratch_reuse_leaves_results_independent(design, rig, paper_drop):
     """Issue 14: the adaptive run's intermediates (the rows' states and transcendental parts)
-    live in per-thread scratch memory reused across calls (``dynamics.scratch``). A drop's
+    and sample times live in per-thread scratch memory reused across calls
+    (``dynamics.scratch``); the times are j / rate to the bit (np.arange's). A drop's
     trace and summary are the same bit for bit whatever ran before it (a longer run, a shorter
     one, a drop on another thread at the same time), and a returned trace is not touched by
     later runs."""
@@ -1252,6 +1253,8 @@ def test_scratch_reuse_leaves_results_independent(design, rig, paper_drop):
     np.testing.assert_array_equal(paper_drop.trace.to_numpy(), before)
     np.testing.assert_array_equal(again.trace.to_numpy(), before)
     assert again.summary == paper_drop.summary
+    times = again.trace["time [s]"].to_numpy()
+    np.testing.assert_array_equal(times, np.arange(times.size) * (1.0 / 5000.0))
     assert not np.array_equal(others[1].trace.to_numpy()[:, 1], before[: len(others[1].trace), 1])
 
     results = [None] * 4

@@ -1620,6 +1620,13 @@ def scratch(name, rows, count):
     return buf[: rows * count].reshape(count, rows)
 
 
+def sample_times(period, out):
+    """Kernel: the sample times out[j] = j ``period`` [s] (np.arange(n) * period to the bit,
+    without its two fresh arrays)."""
+    for j in range(out.shape[0]):
+        out[j] = j * period
+
+
 def row_transcendentals(states, prm):
     """The transcendental parts of the forces at many states (:data:`N_STATE` x rows), as a
     3 x rows array (this thread's :func:`scratch`, valid until its next call; numpy's

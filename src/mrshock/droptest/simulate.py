@@ -213,8 +213,10 @@ def simulate_drop(
             states,
             sv,
         )
+        times = dy.scratch("times", rows, 1)[0]
+        compile_kernel(dy.sample_times)(1.0 / sample_rate, times)
         trace, max_res = dy.trace_from_states(
-            np.arange(rows) * (1.0 / sample_rate),
+            times,
             np.ascontiguousarray(states[:, :rows]),
             i0,
             prm,
