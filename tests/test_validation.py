@@ -174,6 +174,7 @@ def test_bounds_table_is_consistent(kang):
         ("fluid", "plastic_viscosity", "290 kPa*s", "fluid.plastic_viscosity"),
         ("fluid", "density", "350 kg/m^3", "fluid.density"),
         ("losses", "orifice_compression", 500.0, "losses.orifice_compression"),
+        ("fluid", "flow_index", 2.0, "fluid.flow_index"),
     ],
 )
 def test_unusual_value_is_a_warning(kang, section, key, value, field):
@@ -535,6 +536,16 @@ def test_check_warns_of_unusual_values(capsys, tmp_path, kang):
     path = _file(tmp_path, kang, "geometry", "valve_length", "130 m")
     code, out, _ = run(capsys, "check", path)
     assert code == 0 and "[warning] plausible: geometry.valve_length = 130000 mm" in out
+
+
+def test_check_of_a_value_outside_its_hard_limits_is_one_line(capsys, tmp_path, kang):
+    """A flow index below its hard limit: one error line naming it, and no warning about the
+    clipped stand-in that lets reading go on (check once warned "fluid.flow_index = 0.1 is
+    unusual" for a -0.5 in the file)."""
+    path = _file(tmp_path, kang, "fluid", "flow_index", -0.5)
+    code, out, err = run(capsys, "check", path)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith("error: fluid.flow_index: got '-0.5'")
 
 
 def test_check_of_a_rig_file(capsys):

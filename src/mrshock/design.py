@@ -199,7 +199,7 @@ class Design:
             yield f"geometry.pole_lengths[{j}]", lp
         for name in ("turns", "wire_diameter", "inner_diameter", "height"):
             yield f"coil.{name}", getattr(g.coil, name)
-        for name in ("density", "plastic_viscosity", "initial_yield_stress"):
+        for name in ("density", "plastic_viscosity", "initial_yield_stress", "flow_index"):
             yield f"fluid.{name}", getattr(self.fluid, name)
         for curve, section, x_name, y_name in (
             (self.fluid.yield_stress_curve, "fluid.yield_stress", "field", "stress"),

@@ -291,7 +291,7 @@ class MRFluid:
         doc="[fluid.plastic_viscosity_curve]: mu(H), scaled to mu (:meth:`viscosity`)",
     )
     flow_index: float = spec(
-        1.0, bound=True, warn=True, doc="n: Herschel-Bulkley flow index (1: Bingham, the paper's)"
+        1.0, bound=True, doc="n: Herschel-Bulkley flow index (1: Bingham, the paper's)"
     )
 
     def __post_init__(self):
