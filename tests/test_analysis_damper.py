@@ -323,6 +323,14 @@ def test_default_fit_of_pre_yield_data_from_another_valve(kang):
     assert res.files[0][key] < without.files[0][key]
 
 
+def test_unknown_damper_parameter_names_the_damper_fits_own(kang):
+    """An unknown --params name is refused naming both lists a damper fit takes: its own (tau_y,
+    k_h, c_pre, n) and the design's (it named only the design's)."""
+    trace = _damper_trace(kang, 0.5, 0.9, 3000.0, seed=0)
+    with pytest.raises(mrshock.errors.InputError, match=r"^params: got 'bogus', .*'c_pre'.*'mu'"):
+        identify_damper(kang, [trace], ("mu", "bogus"), valve="symmetric", bootstrap=0)
+
+
 def test_bingham_baseline_is_least_squares(kang):
     """The Bingham baseline is the linear least-squares fit: its residual is orthogonal to v and
     sgn(v) (the normal equations), whatever the data."""

@@ -828,7 +828,15 @@ def identify_damper(
                 raise InputError("params", p, 'valve="symmetric" (tau_y, n are its parameters)')
             names.append(p)
         else:
-            names.append(parameter_name(p))
+            try:
+                names.append(parameter_name(p))
+            except InputError as exc:
+                raise InputError(
+                    "params",
+                    p,
+                    f"one of the damper fit's {list(DAMPER_PARAMETERS)} or the design's "
+                    f"{list(PARAMETERS)} (or their design paths)",
+                ) from exc
     names = tuple(dict.fromkeys(names))
     if not names:
         raise InputError("params", params, "at least one parameter")
