@@ -4,8 +4,8 @@
    adaptive Dormand-Prince numba kernel through simulate_drop (trace at 5 kHz and DataFrame
    included), split into kernel steps, trace rows and Python (set-up and result), against
    solve_ivp (LSODA, DOP853 and Radau) at matched accuracy: the loosest rtol whose errors on
-   peak stroke, peak strut force and damper energy (against DOP853 at rtol 1e-12, peaks read at
-   200 kHz) are no larger than ours.
+   peak stroke, peak strut force and damper energy (against DOP853 at rtol 1e-12; every
+   reference's peaks found at 200 kHz and refined on its dense output) are no larger than ours.
 2. 10,000 drops with random sink speed (1-3.4 m/s), sprung mass (180-280 kg) and current
    (0-1.5 A), 1.0 s each, through simulate_drops on 1 and on 2 threads (same run), against
    solve_ivp DOP853 at matched accuracy on a sample of the same drops, extrapolated per drop.
@@ -37,9 +37,13 @@ from mrshock.droptest.reference import simulate_drop_reference
 QUANTITIES = ("stroke [m]", "strut_force [N]", "damper_dissipated [J]")
 
 
-def ref_values(df):
+def ref_values(run):
+    """Peak stroke and peak strut force (refined on the solver's dense output) and the damper
+    energy of a ``simulate_drop_reference(..., refine_peaks=True)`` run (trace, stats)."""
+    df, stats = run
+    peaks = stats["peaks"]
     return np.array(
-        [df["stroke [m]"].max(), df["strut_force [N]"].max(), df["damper_dissipated [J]"].iloc[-1]]
+        [peaks["stroke [m]"], peaks["strut_force [N]"], df["damper_dissipated [J]"].iloc[-1]]
     )
 
 
@@ -53,9 +57,11 @@ def our_values(summary):
     )
 
 
-#: Sample rate [Hz] at which the references' peaks are read: the 1538 J drop's bottom-stop force
-#: pulse bends by ~2.5e10 N/s^2, so at 20 kHz a sampled peak may be 8 N (5e-4) low, at 200 kHz
-#: 0.08 N; the timed runs sample at the 5 kHz of our trace (the step sequence is the same).
+#: Sample rate [Hz] at which the references' peaks are found before they are refined on the
+#: solver's dense output (``refine_peaks``): the 1538 J drop's bottom-stop force pulse bends by
+#: ~2.5e10 N/s^2, so a sample at 200 kHz may be 0.08 N (5e-6) low, and the one DOP853 at rtol
+#: 1e-12 gives is 6.1e-8 low, as much as the errors compared; the timed runs sample at the
+#: 5 kHz of our trace, without the refinement (the step sequence is the same).
 PEAK_SAMPLE_RATE = 2e5
 
 
@@ -63,13 +69,19 @@ def equal_accuracy_ivp(design, rig, target_error, truth, method, **start):
     """Loosest rtol with an error <= target; returns (rtol, the run at 5 kHz to time, error)."""
     for rtol in (1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9):
 
-        def run(rtol=rtol, rate=5000.0):
+        def run(rtol=rtol, rate=5000.0, refine=False):
             return simulate_drop_reference(
-                design, rig, method=method, rtol=rtol, atol=rtol * 1e-3, sample_rate=rate, **start
-            )[0]
+                design,
+                rig,
+                method=method,
+                rtol=rtol,
+                atol=rtol * 1e-3,
+                sample_rate=rate,
+                refine_peaks=refine,
+                **start,
+            )
 
-        df = run(rate=PEAK_SAMPLE_RATE)
-        err = np.max(np.abs(ref_values(df) / truth - 1))
+        err = np.max(np.abs(ref_values(run(rate=PEAK_SAMPLE_RATE, refine=True)) / truth - 1))
         if err <= target_error:
             return rtol, run, err
     return None, None, float("nan")
@@ -148,10 +160,18 @@ def main():
     simulate_drop_reference(design, rig, **start, rtol=1e-6)
     res = simulate_drop(design, "kang2021", **start)
     table = simulate_drops(design, rig, impact_energy=[1538.0], current=[0.0], workers=1)
-    truth_df, _ = simulate_drop_reference(
-        design, rig, **start, method="DOP853", rtol=1e-12, atol=1e-15, sample_rate=PEAK_SAMPLE_RATE
+    truth = ref_values(
+        simulate_drop_reference(
+            design,
+            rig,
+            **start,
+            method="DOP853",
+            rtol=1e-12,
+            atol=1e-15,
+            sample_rate=PEAK_SAMPLE_RATE,
+            refine_peaks=True,
+        )
     )
-    truth = ref_values(truth_df)
     err_api = np.max(np.abs(our_values(res.summary) / truth - 1))
     err_batch = np.max(np.abs(our_values(table.iloc[0]) / truth - 1))
     methods = ("LSODA", "DOP853", "Radau")
@@ -220,8 +240,14 @@ def main():
         cond = {"sink_speed": float(speeds[j]), "current": float(currents[j]), "duration": 1.0}
         tr = ref_values(
             simulate_drop_reference(
-                design, r, **cond, rtol=1e-12, atol=1e-15, sample_rate=PEAK_SAMPLE_RATE
-            )[0]
+                design,
+                r,
+                **cond,
+                rtol=1e-12,
+                atol=1e-15,
+                sample_rate=PEAK_SAMPLE_RATE,
+                refine_peaks=True,
+            )
         )
         ours = np.array(
             [

@@ -1048,11 +1048,14 @@ def test_summary_is_a_frozen_result_with_units_in_its_metadata(paper_drop):
 @pytest.mark.slow
 @pytest.mark.parametrize("current", [0.0, 1.5])
 def test_adaptive_peaks_resolved_between_steps(design, rig, current):
-    """Issue 14: the adaptive step's peaks are refined between steps on the steps' interpolant
-    (the 0 A drop's peak strut force is the bottom stop's force pulse, between steps of about a
-    millisecond): peak stroke, peak strut force and damper energy of the 1 s, 1538 J drop within
-    1e-5 of DOP853 at rtol 1e-12 (its peaks read at 200 kHz, good to about 5e-6 on the pulse).
-    Before the refinement the parabola through three steps left the pulse's peak 1.0e-4 low."""
+    """Issue 14: the adaptive step's peaks are refined between steps, each value at the vertex
+    taken by a Dormand-Prince step from the accepted state before it (the 0 A drop's peak strut
+    force is the bottom stop's force pulse, between steps): peak stroke, peak strut force and
+    damper energy of the 1 s, 1538 J drop within 1e-7 (ten times the kernel's local rtol) of
+    DOP853 at rtol 1e-12, its peaks found at 200 kHz and refined on its dense output. Measured
+    3.6e-9 at 0 A; the steps' cubic Hermite interpolant, used before, left the peak strut force
+    3.8e-7 high, and before any refinement the parabola through three steps left it 1.0e-4
+    low."""
     r = simulate_drop(design, rig, impact_energy=1538.0, current=current)
     ref, stats = simulate_drop_reference(
         design,
@@ -1063,10 +1066,30 @@ def test_adaptive_peaks_resolved_between_steps(design, rig, current):
         rtol=1e-12,
         atol=1e-15,
         sample_rate=2e5,
+        refine_peaks=True,
     )
     assert stats["status"] == 0
-    for ours, theirs in _against_reference(r, ref):
-        assert ours == pytest.approx(theirs, rel=1e-5)
+    theirs = [
+        stats["peaks"]["stroke [m]"],
+        stats["peaks"]["strut_force [N]"],
+        ref["damper_dissipated [J]"].iloc[-1],
+    ]
+    for (ours, _sampled), reference in zip(_against_reference(r, ref), theirs, strict=True):
+        assert ours == pytest.approx(reference, rel=1e-7)
+
+
+def test_reference_peaks_refined_on_the_dense_output(design, rig):
+    """The reference's refined peaks lie on or above the samples' largest (never below it) and
+    within the sampling's curvature bound of it: the 1538 J drop's force pulse bends by at most
+    ~2.5e10 N/s^2, so at 20 kHz the sampled peak is at most 2.5e10 (25 us)^2 / 2 = 7.8 N low;
+    the stroke's peak, a smooth maximum, by far less."""
+    ref, stats = simulate_drop_reference(
+        design, rig, impact_energy=1538.0, duration=0.4, rtol=1e-10, refine_peaks=True
+    )
+    force = stats["peaks"]["strut_force [N]"]
+    stroke = stats["peaks"]["stroke [m]"]
+    assert ref["strut_force [N]"].max() <= force <= ref["strut_force [N]"].max() + 7.8
+    assert ref["stroke [m]"].max() <= stroke <= ref["stroke [m]"].max() * (1 + 1e-6)
 
 
 @settings(max_examples=60, deadline=None)

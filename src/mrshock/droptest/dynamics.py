@@ -999,14 +999,6 @@ def hermite_weights(theta):
     return h00, h10, h01, h11
 
 
-@jitable
-def hermite(y, f0, y1, f1, h, theta, out):
-    """Cubic Hermite interpolation at t + theta h between the step's end states and rates."""
-    h00, h10, h01, h11 = hermite_weights(theta)
-    for j in range(N_STATE):
-        out[j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
-
-
 #: Quantities whose peaks :func:`peaks_between_steps` refines between steps: stroke, stroke
 #: velocity (compression), its negative (rebound), strut, tire and damping force, pressure drop.
 PEAK_STROKE, PEAK_COMPRESSION, PEAK_REBOUND, PEAK_STRUT, PEAK_TIRE, PEAK_DAMPING, PEAK_DP = range(7)
@@ -1059,24 +1051,33 @@ def parabola_vertex(t0, q0, t1, q1, t2, q2):
 
 
 @jitable
-def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, yi, fi, obs):
+def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, work):
     """The maximum of peak quantity ``code`` over the two steps ``steps`` = (t_a, y_a, f_a, t_b,
     y_b, f_b, t_c, y_c, f_c) (accepted states and their rates), the middle sample (t1, q1) the
-    largest of three: successive parabolic interpolation on the cubic Hermite interpolant of the
-    steps, the quantity evaluated at the interpolated state (:func:`state_rates`), until the
-    vertex moves by less than 1e-6 of the two steps (at most 8 evaluations). Returns the largest
-    value evaluated."""
-    ta, ya, fa, tb, yb, fb, tc, yc, fc = steps
+    largest of three: successive parabolic interpolation, the quantity evaluated at the state a
+    Dormand-Prince step (:func:`dp_attempt`) from the accepted state before the vertex reaches
+    at the vertex, until the vertex moves by less than 1e-6 of the two steps (at most 8
+    evaluations). Returns the largest value evaluated. ``work``: (state at the vertex, stage
+    states, stages (7 x :data:`N_STATE`), observation there, stage observation, the error
+    scale; all scratch but the scale).
+
+    The step to the vertex is as accurate as the accepted steps (fifth order, a shorter step):
+    the steps' cubic Hermite interpolant, used before, is fourth order, and at the 1538 J drop's
+    bottom-stop pulse it left the peak strut force 3.8e-7 high
+    against DOP853 at rtol 1e-12 with its peak refined on its dense output; the step leaves
+    4e-9. The cost: six force evaluations per iteration where the interpolant took one, at the
+    few peaks that could raise the run's."""
+    ta, ya, fa, tb, yb, fb, tc, _yc, _fc = steps
+    yi, ys, stages, obs, obs_stage, scale = work
     for _ in range(8):
         tp, _q = parabola_vertex(t0, q0, t1, q1, t2, q2)
         if _q == -np.inf or abs(tp - t1) <= 1e-6 * (tc - ta) or tp <= t0 or tp >= t2:
             break
-        if tp <= tb:
-            hermite(ya, fa, yb, fb, tb - ta, (tp - ta) / (tb - ta), yi)
-        else:
-            hermite(yb, fb, yc, fc, tc - tb, (tp - tb) / (tc - tb), yi)
-        if code != PEAK_STROKE:
-            state_rates(yi, cmd, prm, k, tau_table, fi, obs)
+        # the step to tp (its error estimate unused)
+        y_from, f_from, h = (ya, fa, tp - ta) if tp <= tb else (yb, fb, tp - tb)
+        for j in range(N_STATE):
+            stages[0, j] = f_from[j]
+        dp_attempt(y_from, h, cmd, prm, k, tau_table, stages, ys, yi, scale, 1.0, obs_stage, obs)
         qp = peak_quantity(code, yi, obs)
         if qp >= q1:  # the new best: the old middle bounds it on its side
             if tp < t1:
@@ -1097,12 +1098,11 @@ def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, s
     force, pressure drop) to the maximum between the three accepted steps ``steps`` (see
     :func:`refine_peak`; ``o0``, ``o1``, ``o2`` their observations) where the middle one is a
     local maximum that could raise the run's peak: with steps of a millisecond, a peak between
-    step points would otherwise be missed by about its curvature times h^2. ``scratch``: (yi,
-    fi, obs) work space."""
+    step points would otherwise be missed by about its curvature times h^2. ``scratch``:
+    :func:`refine_peak`'s work space."""
     ta, ya, _fa, tb, yb, _fb, tc, yc, _fc = steps
     if ta < 0.0:
         return
-    yi, fi, obs = scratch
     for code in range(7):
         q0 = peak_quantity(code, ya, o0)
         q1 = peak_quantity(code, yb, o1)
@@ -1127,7 +1127,7 @@ def peaks_between_steps(steps, o0, o1, o2, first_open, cmd, prm, k, tau_table, s
             best = summary["peak_pressure_drop"]
         if parabola_vertex(ta, q0, tb, q1, tc, q2)[1] < best - PEAK_REFINE_MARGIN * abs(best):
             continue
-        q = refine_peak(code, steps, ta, q0, tb, q1, tc, q2, cmd, prm, k, tau_table, yi, fi, obs)
+        q = refine_peak(code, steps, ta, q0, tb, q1, tc, q2, cmd, prm, k, tau_table, scratch)
         if code == PEAK_STROKE:
             summary["peak_stroke"] = max(summary["peak_stroke"], q)
         elif code == PEAK_COMPRESSION:
@@ -1239,7 +1239,7 @@ def integrate_adaptive(
     rejections there; 665 attempts, 108 rejected, in the 1538 J drop, 619 and 65 with it).
 
     Peaks and energies are observed at every accepted step, and a peak between steps (the
-    bottom stop's force pulse, a stroke reversal) is refined on the steps' interpolant
+    bottom stop's force pulse, a stroke reversal) is refined by steps to its vertex
     (:func:`peaks_between_steps`). The trace rows' states, every ``sample_period`` from t = 0,
     are the cubic Hermite interpolant of the step's end states and rates (the output sampling
     does not set the step), written into ``row_states`` (:data:`N_STATE` x rows; no rows: no
@@ -1250,7 +1250,6 @@ def integrate_adaptive(
     y_new = np.empty(N_STATE)
     ys = np.empty(N_STATE)
     yi = np.empty(N_STATE)
-    fi = np.empty(N_STATE)
     stages = np.empty((7, N_STATE))
     scale = np.empty(N_STATE)
     y_prev = np.zeros(N_STATE)
@@ -1258,7 +1257,7 @@ def integrate_adaptive(
     # observations: scratch, then a ring of the previous, current and new accepted states
     obs = np.zeros(5, OBSERVED_DTYPE)
     i_prev, i_now, i_new = 2, 3, 4
-    scratch = (yi, fi, obs[1])
+    scratch = (yi, np.empty(N_STATE), np.empty((7, N_STATE)), obs[1], obs[0], scale)
     for j in range(N_STATE):
         y[j] = y0[j]
     if prm["coil_time_constant"] <= 0.0:

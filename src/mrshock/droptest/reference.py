@@ -26,11 +26,17 @@ def simulate_drop_reference(
     rtol=1e-10,
     atol=1e-12,
     sample_rate=20000.0,
+    refine_peaks=False,
 ):
     """One drop by ``scipy.integrate.solve_ivp``; returns (trace DataFrame, stats dict).
 
     The trace has the columns of :func:`mrshock.droptest.simulate_drop`'s, sampled at
     ``sample_rate`` from the solver's dense output; stats has ``nfev`` and ``status``.
+    ``refine_peaks=True`` also gives stats ``"peaks"``: {header: value} of the peak stroke [m]
+    and peak strut force [N], each the largest sample refined to 1e-12 s between its two
+    neighbours on the solver's dense output (:func:`refined_peak`): a sampled peak of the
+    bottom stop's force pulse (bending by ~2.5e10 N/s^2 in the 1538 J drop) lies up to
+    curvature x (period/2)^2 / 2 low, 6e-8 of it at 200 kHz, as much as the solvers' own error.
     """
     import pandas as pd
     from scipy.integrate import solve_ivp
@@ -63,10 +69,49 @@ def simulate_drop_reference(
 
     n = round(duration * sample_rate) + 1
     t_eval = np.linspace(0.0, duration, n)
-    sol = solve_ivp(rhs, (0.0, duration), y0, method=method, rtol=rtol, atol=atol, t_eval=t_eval)
+    sol = solve_ivp(
+        rhs,
+        (0.0, duration),
+        y0,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        t_eval=t_eval,
+        dense_output=refine_peaks,
+    )
     e0 = float(sum(dy.mechanical_energy(y0[0], y0[1], y0[2], y0[3], prm)))
     rows, _ = dy.trace_from_states(
         sol.t, np.ascontiguousarray(sol.y), float(current), prm, k, tau, e0
     )
     df = pd.DataFrame(rows.T, columns=pd.Index(TRACE_HEADERS, dtype=object))
-    return df, {"nfev": sol.nfev, "status": sol.status, "message": sol.message}
+    stats = {"nfev": sol.nfev, "status": sol.status, "message": sol.message}
+    if refine_peaks:
+
+        def column_at(t, column):
+            states = np.ascontiguousarray(sol.sol(np.array([t])))
+            return dy.trace_from_states(np.array([t]), states, float(current), prm, k, tau, e0)[0][
+                column, 0
+            ]
+
+        stats["peaks"] = {
+            name: refined_peak(column_at, TRACE_HEADERS.index(name), sol.t, df[name].to_numpy())
+            for name in ("stroke [m]", "strut_force [N]")
+        }
+    return df, stats
+
+
+def refined_peak(value_at, column, times, samples):
+    """The maximum of trace column ``column`` near its largest sample (``samples`` at ``times``
+    [s]): a bounded scalar search (scipy's ``minimize_scalar``, to 1e-12 s) of
+    ``value_at(t, column)`` (the column on the solver's dense output) between the largest
+    sample's neighbours; never below that sample."""
+    from scipy.optimize import minimize_scalar
+
+    i = int(np.argmax(samples))
+    lo, hi = times[max(i - 1, 0)], times[min(i + 1, len(times) - 1)]
+    if not hi > lo:
+        return float(samples[i])
+    found = minimize_scalar(
+        lambda t: -value_at(t, column), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12}
+    )
+    return max(float(samples[i]), -float(found.fun))
