@@ -1048,14 +1048,14 @@ def test_summary_is_a_frozen_result_with_units_in_its_metadata(paper_drop):
 @pytest.mark.slow
 @pytest.mark.parametrize("current", [0.0, 1.5])
 def test_adaptive_peaks_resolved_between_steps(design, rig, current):
-    """Issue 14: the adaptive step's peaks are refined between steps, each value at the vertex
+    """Issue 14: the adaptive step's peaks are refined between steps, the value at the vertex
     taken by a Dormand-Prince step from the accepted state before it (the 0 A drop's peak strut
     force is the bottom stop's force pulse, between steps): peak stroke, peak strut force and
     damper energy of the 1 s, 1538 J drop within 1e-7 (ten times the kernel's local rtol) of
     DOP853 at rtol 1e-12, its peaks found at 200 kHz and refined on its dense output. Measured
-    3.6e-9 at 0 A; the steps' cubic Hermite interpolant, used before, left the peak strut force
-    3.8e-7 high, and before any refinement the parabola through three steps left it 1.0e-4
-    low."""
+    3.7e-9 at 0 A; the value on the steps' cubic Hermite interpolant, used before, left the peak
+    strut force 3.8e-7 high, and before any refinement the parabola through three steps left it
+    1.0e-4 low."""
     r = simulate_drop(design, rig, impact_energy=1538.0, current=current)
     ref, stats = simulate_drop_reference(
         design,

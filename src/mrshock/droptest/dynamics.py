@@ -1051,33 +1051,46 @@ def parabola_vertex(t0, q0, t1, q1, t2, q2):
 
 
 @jitable
+def hermite(y, f0, y1, f1, h, theta, out):
+    """Cubic Hermite interpolation at t + theta h between the step's end states and rates."""
+    h00, h10, h01, h11 = hermite_weights(theta)
+    for j in range(N_STATE):
+        out[j] = h00 * y[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j]
+
+
+@jitable
 def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, work):
     """The maximum of peak quantity ``code`` over the two steps ``steps`` = (t_a, y_a, f_a, t_b,
     y_b, f_b, t_c, y_c, f_c) (accepted states and their rates), the middle sample (t1, q1) the
-    largest of three: successive parabolic interpolation, the quantity evaluated at the state a
-    Dormand-Prince step (:func:`dp_attempt`) from the accepted state before the vertex reaches
-    at the vertex, until the vertex moves by less than 1e-6 of the two steps (at most 8
-    evaluations). Returns the largest value evaluated. ``work``: (state at the vertex, stage
-    states, stages (7 x :data:`N_STATE`), observation there, stage observation, the error
-    scale; all scratch but the scale).
+    largest of three. The vertex's time: successive parabolic interpolation on the steps' cubic
+    Hermite interpolant, the quantity evaluated at the interpolated state (:func:`state_rates`),
+    until the vertex moves by less than 1e-6 of the two steps (at most 8 evaluations). Its
+    value: at the state a Dormand-Prince step (:func:`dp_attempt`) from the accepted state
+    before it reaches there. Returns the larger of that and q1. ``work``: (state at the vertex,
+    stage states, stages (7 x :data:`N_STATE`), observation there, stage observation, the
+    error scale; all scratch but the scale).
 
-    The step to the vertex is as accurate as the accepted steps (fifth order, a shorter step):
-    the steps' cubic Hermite interpolant, used before, is fourth order, and at the 1538 J drop's
-    bottom-stop pulse it left the peak strut force 3.8e-7 high
-    against DOP853 at rtol 1e-12 with its peak refined on its dense output; the step leaves
-    4e-9. The cost: six force evaluations per iteration where the interpolant took one, at the
-    few peaks that could raise the run's."""
-    ta, ya, fa, tb, yb, fb, tc, _yc, _fc = steps
+    The step is as accurate as the accepted steps (fifth order, a shorter step), the
+    interpolant is not (its error is fourth order): at the 1538 J drop's bottom-stop pulse its
+    value was 3.8e-7 of the peak strut force high against DOP853 at rtol 1e-12 (its peak
+    refined on its dense output), the step's 3.7e-9. The interpolant's error moves the vertex's
+    time by about its slope over the curvature, which changes the value at the vertex by far
+    less (second order in the shift), so the search may use it: six force evaluations for the
+    value, one per search iteration."""
+    ta, ya, fa, tb, yb, fb, tc, yc, fc = steps
     yi, ys, stages, obs, obs_stage, scale = work
+    best = q1
+    t_mid = t1
     for _ in range(8):
         tp, _q = parabola_vertex(t0, q0, t1, q1, t2, q2)
         if _q == -np.inf or abs(tp - t1) <= 1e-6 * (tc - ta) or tp <= t0 or tp >= t2:
             break
-        # the step to tp (its error estimate unused)
-        y_from, f_from, h = (ya, fa, tp - ta) if tp <= tb else (yb, fb, tp - tb)
-        for j in range(N_STATE):
-            stages[0, j] = f_from[j]
-        dp_attempt(y_from, h, cmd, prm, k, tau_table, stages, ys, yi, scale, 1.0, obs_stage, obs)
+        if tp <= tb:
+            hermite(ya, fa, yb, fb, tb - ta, (tp - ta) / (tb - ta), yi)
+        else:
+            hermite(yb, fb, yc, fc, tc - tb, (tp - tb) / (tc - tb), yi)
+        if code != PEAK_STROKE:
+            state_rates(yi, cmd, prm, k, tau_table, ys, obs)
         qp = peak_quantity(code, yi, obs)
         if qp >= q1:  # the new best: the old middle bounds it on its side
             if tp < t1:
@@ -1089,7 +1102,14 @@ def refine_peak(code, steps, t0, q0, t1, q1, t2, q2, cmd, prm, k, tau_table, wor
             t0, q0 = tp, qp
         else:
             t2, q2 = tp, qp
-    return q1
+    if t1 == t_mid:
+        return best
+    # the value at the vertex's time, by a step to it (its error estimate unused)
+    y_from, f_from, h = (ya, fa, t1 - ta) if t1 <= tb else (yb, fb, t1 - tb)
+    for j in range(N_STATE):
+        stages[0, j] = f_from[j]
+    dp_attempt(y_from, h, cmd, prm, k, tau_table, stages, ys, yi, scale, 1.0, obs_stage, obs)
+    return max(best, peak_quantity(code, yi, obs))
 
 
 @jitable
