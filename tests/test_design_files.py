@@ -219,3 +219,30 @@ def test_template_optional_sections_parse_when_uncommented(kang):
     assert parse_settings(d.settings["magnetics"]).coil_outer_diameter == pytest.approx(41.3e-3)
     assert cfd_settings(d).downstream_length == pytest.approx(0.1)
     assert d.geometry == kang.geometry
+
+
+NOT_UTF8 = b"\x00\x01\xff\xfe[geometry]\n\x93orifice_gap = 1\n"
+
+
+@pytest.mark.parametrize("role", ["design", "rig", "requirements", "sidecar"])
+def test_a_binary_input_file_is_refused_naming_it(capsys, tmp_path, role):
+    """A binary (or not UTF-8) file where a TOML file belongs: exit 2, one line naming the file,
+    the offending byte and what was expected; no traceback."""
+    from mrshock.cli import main
+
+    path = tmp_path / "input.toml"
+    path.write_bytes(NOT_UTF8)
+    trace = tmp_path / "input.csv"  # its sidecar is input.toml
+    trace.write_text("time [s],stroke [m],p1 [Pa],p2 [Pa]\n0,0,1,1\n", encoding="utf-8")
+    args = {
+        "design": ["check", path],
+        "rig": ["drop", "kang2021", "--rig", path, "--sink-speed", "2", "--out", tmp_path / "o"],
+        "requirements": ["design", "optimize", path, "--out", tmp_path / "o"],
+        "sidecar": ["analyze", trace, "--out", tmp_path / "o"],
+    }[role]
+    code = main([str(a) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("error: ") and "Traceback" not in err, err
+    assert str(path) in err and "not UTF-8 text: byte 0xff at offset 2" in err, err
+    assert not (tmp_path / "o").exists()

@@ -340,16 +340,11 @@ def load_design(source: str | Path) -> Design:
     """
     if isinstance(source, str) and source in BUILTIN_DESIGNS:
         return _builtin(source)
+    from .inputs import read_text
+
     path = Path(source)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DesignError(
-            "design file",
-            str(path),
-            f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file "
-            f"({exc.strerror})",
-        ) from None
+    expected = f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file"
+    text = read_text(path, "design file", expected, DesignError)
     return _from_toml(text, str(path), path.stem)
 
 

@@ -1,14 +1,34 @@
-"""Argument checks shared by the public functions: finite arrays, known choices."""
+"""Argument checks shared by the public functions: finite arrays, known choices, input text files."""
 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
 from .errors import InputError
 
 LOSS_MODELS = ("total", "major")
+
+
+def read_text(path: str | Path, name: str, expected: str, error: type = InputError) -> str:
+    """The text of a user's input file (a design, rig, requirements or sidecar TOML), read as UTF-8.
+
+    A file that cannot be read (missing, a folder, no permission) or is not UTF-8 text (a binary
+    file, another encoding) raises ``error`` (an :class:`~mrshock.errors.MrshockError` class)
+    naming ``name``, the path and ``expected``, with the reason in brackets: the operating
+    system's, or the first byte that is not UTF-8 and its offset.
+    """
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except OSError as exc:
+        raise error(name, str(path), f"{expected} ({exc.strerror or exc})") from None
+    except UnicodeDecodeError as exc:
+        byte = exc.object[exc.start]
+        raise error(
+            name, str(path), f"{expected} (not UTF-8 text: byte 0x{byte:02x} at offset {exc.start})"
+        ) from None
 
 
 def finite_array(value, name: str) -> np.ndarray:

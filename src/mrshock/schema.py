@@ -672,13 +672,10 @@ def based_on_text(
         return based_on
     if isinstance(based_on, str) and based_on in builtins:
         return SourceText(builtin_text(based_on), f"built-in {based_on}")
-    try:
-        return SourceText(Path(based_on).read_text(encoding="utf-8"), str(based_on))
-    except (OSError, UnicodeDecodeError) as exc:
-        why = getattr(exc, "strerror", None) or str(exc)
-        raise DesignError(
-            "based_on", str(based_on), f"a readable file the record came from ({why})"
-        ) from None
+    from .inputs import read_text
+
+    expected = "a readable file the record came from"
+    return SourceText(read_text(based_on, "based_on", expected, DesignError), str(based_on))
 
 
 def write_toml(

@@ -152,10 +152,10 @@ def parse_mapping(text: str | Mapping | None, option: str) -> dict[str, str]:
 def _read_sidecar(path: Path) -> dict:
     import tomllib
 
+    from ..inputs import read_text
+
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError("sidecar", str(path), f"a readable TOML file ({exc.strerror})") from None
+        data = tomllib.loads(read_text(path, "sidecar", "a readable TOML file"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError("sidecar", str(path), f"valid TOML ({exc})") from None
     unknown = set(data) - {"columns", "units", "meta"}

@@ -566,11 +566,9 @@ def _read_rig_file(spec) -> tuple[str, str]:
             str(spec),
             f"a built-in rig name {list(BUILTIN_RIGS)} or an existing .toml file",
         )
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DesignError("rig file", str(path), f"a readable file ({exc.strerror})") from None
-    return text, path.stem
+    from ..inputs import read_text
+
+    return read_text(path, "rig file", "a readable TOML file", DesignError), path.stem
 
 
 def _rig_from_text(text: str, origin: str, spec) -> Rig:

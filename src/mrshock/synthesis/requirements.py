@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import DesignError, InputError
+from ..inputs import read_text
 from ..units import parse_quantity, parse_temperature
 
 #: Design variables: path -> (dimension, field-relevant, whole number). A field-relevant variable
@@ -328,7 +329,7 @@ def load_requirements(path) -> Requirements:
     if not p.is_file():
         raise InputError("requirements", str(p), "an existing requirements TOML file")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_text(p, "requirements", "a readable TOML file", DesignError))
     except tomllib.TOMLDecodeError as exc:
         raise DesignError("requirements", str(p), f"valid TOML ({exc})") from None
     return requirements_from_dict(data, str(p))
