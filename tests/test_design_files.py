@@ -143,10 +143,10 @@ def test_fluid_table_and_its_errors(kang):
     with pytest.raises(RangeError, match="0 to 80 kA/m"):
         d.fluid.yield_stress(90e3)
     bad = dict(table, stress=[0.1663, 6.5, 5.0, 30.0])
-    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.y\[2\].*increasing"):
+    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.stress\[2\].*increasing"):
         design_from_dict(dict(data, fluid=dict(data["fluid"], yield_stress=bad)))
     bad = dict(table, field=[0, 20, 20, 80])
-    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.x\[2\]"):
+    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.field\[2\]"):
         design_from_dict(dict(data, fluid=dict(data["fluid"], yield_stress=bad)))
 
 
@@ -164,6 +164,52 @@ def test_field_table(kang):
     assert mrshock.pressure_drop(d, 1.0, 0.75) == pytest.approx(
         mrshock.pressure_drop(kang, 1.0, 0.75), rel=0.01
     )
+
+
+_EQ36 = {"kind": "polynomial", "current_unit": "A", "field_unit": "kA/m"}
+_TABLE = {"kind": "table", "current_unit": "A", "field_unit": "kA/m"}
+
+
+@pytest.mark.parametrize(
+    "table,field,words",
+    [
+        (
+            dict(_EQ36, coefficients=[], current_range=["0 A", "1.5 A"]),
+            "field.coefficients",
+            "non-empty list of numbers",
+        ),
+        (
+            dict(_EQ36, coefficients=[0, 57.29], current_range=["1.5 A", "0 A"]),
+            "field.current_range",
+            "the second above the first",
+        ),
+        (
+            dict(_EQ36, coefficients=[0, 57.29], current_range=["1 A", "1 A"]),
+            "field.current_range",
+            "the second above the first",
+        ),
+        (dict(_TABLE, current=[], field=[]), "field.current", "at least two points"),
+        (dict(_TABLE, current=[0.0], field=[0.0]), "field.current", "at least two points"),
+        (
+            dict(_TABLE, current=[0, 1, 0], field=[0, 40, 60]),
+            "field.current[2]",
+            "current must be strictly increasing",
+        ),
+        (dict(_TABLE, current=[0, 1, 2], field=[0, 60, 50]), "field.field[2]", "increasing"),
+        (
+            {"kind": "table", "field_unit": "kA/m", "current": [0, 1], "field": [0, 40]},
+            "field.current_unit",
+            "this required field",
+        ),
+    ],
+)
+def test_bad_curve_shape_names_the_key_as_written(kang, table, field, words):
+    """A curve table's shape faults name the key the user wrote (current, field, current_range),
+    not the curve's internal x and y: an empty table or polynomial was an IndexError/ValueError,
+    a reversed range an error of evaluating the curve at its own end."""
+    with pytest.raises(DesignError) as exc:
+        design_from_dict(dict(design_to_dict(kang), field=table))
+    assert exc.value.name == field and words in str(exc.value), str(exc.value)
 
 
 def test_non_monotone_polynomial_field_is_refused(kang):

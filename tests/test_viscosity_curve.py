@@ -83,7 +83,7 @@ def test_the_curve_round_trips_through_a_design_file(kang, tmp_path):
 @pytest.mark.parametrize(
     ("change", "field"),
     [
-        ({"viscosity": [0.29, 0.8, 0.5, 2.0]}, "fluid.plastic_viscosity_curve.y[2]"),
+        ({"viscosity": [0.29, 0.8, 0.5, 2.0]}, "fluid.plastic_viscosity_curve.viscosity[2]"),
         ({"field": [5.0, 20.0, 40.0, 70.0]}, "fluid.plastic_viscosity_curve.range"),
         ({"viscosity": [-0.29, 0.8, 1.4, 2.0]}, "fluid.plastic_viscosity_curve.viscosity"),
         ({"viscosity_unit": "Pa"}, "fluid.plastic_viscosity_curve.viscosity_unit"),

@@ -138,56 +138,69 @@ class TableCurve:
 Curve = PolynomialCurve | TableCurve
 
 
-def validate_curve(curve: Curve, field: str, *, zero_at_origin: bool = False) -> None:
+def validate_curve(
+    curve: Curve, field: str, *, zero_at_origin: bool = False, names: tuple[str, str] = ("x", "y")
+) -> None:
     """Check that a curve is usable: finite, a proper range, increasing over its range.
 
     An increasing curve is what the physics needs (more current, more field; more field, more
-    yield stress); a table must have strictly increasing x and non-decreasing y. A curve that
-    passed is remembered (curves are frozen): a design rebuilt with other fields, as a fit does
-    on each evaluation, does not sample its curves again.
+    yield stress); a table must have at least two points, strictly increasing x and
+    non-decreasing y. ``names`` are x's and y's names in the curve's file table (``("current",
+    "field")``), for the messages. A curve that passed is remembered (curves are frozen): a design
+    rebuilt with other fields, as a fit does on each evaluation, does not sample its curves again.
     """
     try:
-        _validated(curve, field, zero_at_origin)
+        _validated(curve, field, zero_at_origin, names)
     except TypeError:  # an unhashable curve (arrays in place of tuples): checked each time
-        _check_curve(curve, field, zero_at_origin)
+        _check_curve(curve, field, zero_at_origin, names)
 
 
 @functools.lru_cache(maxsize=256)
-def _validated(curve: Curve, field: str, zero_at_origin: bool) -> None:
-    _check_curve(curve, field, zero_at_origin)
+def _validated(curve: Curve, field: str, zero_at_origin: bool, names: tuple[str, str]) -> None:
+    _check_curve(curve, field, zero_at_origin, names)
 
 
-def _check_curve(curve: Curve, field: str, zero_at_origin: bool) -> None:
-    lo, hi = curve.x_range
-    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
-        raise DesignError(f"{field}.range", (lo, hi), "two finite ends, the second above the first")
-    if isinstance(curve, TableCurve):
+def _check_curve(curve: Curve, field: str, zero_at_origin: bool, names: tuple[str, str]) -> None:
+    x_name, y_name = names
+    if isinstance(curve, TableCurve):  # its shape first: its range is its first and last x
         x, y = np.asarray(curve.x), np.asarray(curve.y)
         if x.size < 2 or x.size != y.size:
             raise DesignError(
-                field, f"{x.size} x and {y.size} y values", "at least two points, as many x as y"
+                f"{field}.{x_name}",
+                f"{x.size} {x_name} and {y.size} {y_name} values",
+                f"at least two points, as many {x_name} as {y_name} values",
             )
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
-            raise DesignError(field, "a non-finite table entry", "finite numbers")
+        for name, values, scale, unit in (
+            (x_name, x, curve.x_scale, curve.x_unit),
+            (y_name, y, curve.y_scale, curve.y_unit),
+        ):
+            if not np.all(np.isfinite(values)):
+                i = int(np.argmax(~np.isfinite(values)))
+                raise DesignError(
+                    f"{field}.{name}[{i}]", f"{values[i] / scale:g} {unit}", "a finite number"
+                )
         dx = np.diff(x)
         if np.any(dx <= 0):
             i = int(np.argmax(dx <= 0)) + 1
             raise DesignError(
-                f"{field}.x[{i}]",
+                f"{field}.{x_name}[{i}]",
                 f"{x[i] / curve.x_scale:g} {curve.x_unit}",
                 f"a value above the previous one ({x[i - 1] / curve.x_scale:g}): "
-                "x must be strictly increasing",
+                f"{x_name} must be strictly increasing",
             )
         dy = np.diff(y)
         if np.any(dy < 0):
             i = int(np.argmax(dy < 0)) + 1
             raise DesignError(
-                f"{field}.y[{i}]",
+                f"{field}.{y_name}[{i}]",
                 f"{y[i] / curve.y_scale:g} {curve.y_unit}",
                 f"a value not below the previous one ({y[i - 1] / curve.y_scale:g}): "
                 "the curve must be increasing",
             )
-    else:
+    lo, hi = curve.x_range
+    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+        raise DesignError(f"{field}.range", (lo, hi), "two finite ends, the second above the first")
+    if isinstance(curve, PolynomialCurve):
         if not all(np.isfinite(c) for c in curve.coefficients) or not curve.coefficients:
             raise DesignError(f"{field}.coefficients", curve.coefficients, "finite numbers")
         xs = np.linspace(lo, hi, 2001)
@@ -230,6 +243,8 @@ def read_range(table, path: str, x_name: str, x_dim: str) -> tuple[float, float]
     for r in rng:
         value = parse_quantity(r, x_dim, key)
         out.append(check_hard(key, value, r) if has_bound(key) else value)
+    if not out[1] > out[0]:
+        raise DesignError(key, rng, "two quantities, the second above the first")
     return out[0], out[1]
 
 
@@ -254,14 +269,18 @@ def read_curve(
     scales = []
     for name, dim in ((x_name, x_dim), (y_name, y_dim)):
         unit = table.get(f"{name}_unit")
+        if unit is None:
+            raise DesignError(f"{path}.{name}_unit", "nothing", "this required field")
         if not isinstance(unit, str):
             raise DesignError(f"{path}.{name}_unit", unit, "a text string")
         scales.append((unit, parse_quantity(f"1 {unit}", dim, f"{path}.{name}_unit")))
     (x_unit, x_scale), (y_unit, y_scale) = scales
     if kind == "polynomial":
         coefs = table.get("coefficients")
-        if not _numbers(coefs):
-            raise DesignError(f"{path}.coefficients", coefs, "a list of numbers, ascending powers")
+        if not _numbers(coefs) or not coefs:
+            raise DesignError(
+                f"{path}.coefficients", coefs, "a non-empty list of numbers, ascending powers"
+            )
         curve = PolynomialCurve(
             tuple(float(c) for c in coefs),
             read_range(table, path, x_name, x_dim),
@@ -285,8 +304,12 @@ def read_curve(
             y_scale,
             note_text(table, path),
         )
-    check_curve(curve, path, x_name, y_name)
-    validate_curve(curve, path, zero_at_origin=zero_at_origin)
+    checks = [
+        lambda: check_curve(curve, path, x_name, y_name),
+        lambda: validate_curve(curve, path, zero_at_origin=zero_at_origin, names=(x_name, y_name)),
+    ]
+    for check in checks if kind == "polynomial" else checks[::-1]:  # a table's shape first
+        check()
     return curve
 
 

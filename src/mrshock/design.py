@@ -120,7 +120,7 @@ class Design:
             self.field.check(self)
         else:
             check_curve(self.field, "field", "current", "field")
-            validate_curve(self.field, "field", zero_at_origin=True)
+            validate_curve(self.field, "field", zero_at_origin=True, names=("current", "field"))
         unknown = set(self.settings) - set(SOLVER_SECTIONS)
         if unknown:
             raise DesignError(sorted(unknown)[0], "section", f"one of {list(SOLVER_SECTIONS)}")

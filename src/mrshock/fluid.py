@@ -297,11 +297,18 @@ class MRFluid:
     def __post_init__(self):
         schema.validate(self)
         check_curve(self.yield_stress_curve, "fluid.yield_stress", "field", "stress")
-        validate_curve(self.yield_stress_curve, "fluid.yield_stress", zero_at_origin=True)
+        validate_curve(
+            self.yield_stress_curve,
+            "fluid.yield_stress",
+            zero_at_origin=True,
+            names=("field", "stress"),
+        )
         if self.viscosity_curve is not None:
             name = "fluid.plastic_viscosity_curve"
             check_curve(self.viscosity_curve, name, "field", "viscosity")
-            validate_curve(self.viscosity_curve, name, zero_at_origin=True)
+            validate_curve(
+                self.viscosity_curve, name, zero_at_origin=True, names=("field", "viscosity")
+            )
         if self.temperature_dependence is not None:
             self._check_temperature(self.temperature, "fluid.temperature")
 
