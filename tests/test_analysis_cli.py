@@ -103,6 +103,43 @@ def test_bad_input_exits_2(trace_files, tmp_path, capsys):
     assert main(["analyze", str(trace_files[0]), "--units", "stroke=parsec/s"]) == 2
 
 
+@pytest.mark.parametrize(
+    "command,option,value",
+    [
+        ("fit", "--bootstrap", "-1"),
+        ("fit", "--savgol-order", "0"),
+        ("analyze", "--savgol-order", "-1"),
+        ("fit", "--savgol-window", "0"),
+        ("analyze", "--savgol-window", "-5 ms"),
+        ("fit", "--valve", "foo"),
+        ("fit", "--valve", "symmetric"),
+        ("analyze", "--valve", "symmetric"),
+        ("fit", "--group", "file"),
+        ("fit", "--gas-pressure", "1 MPa"),
+        ("analyze", "--gas-pressure", "1 MPa"),
+        ("fit", "--gas-pressure", "foo"),
+        ("fit", "--force-offset", "foo"),
+        ("fit", "--equivalent-gaps", "foo"),
+        ("fit", "--no-baselines", None),
+    ],
+)
+def test_every_option_is_checked_before_the_work(
+    trace_files, tmp_path, capsys, command, option, value
+):
+    """Bad values are refused whether or not the traces use the option (a fusion velocity has no
+    Savitzky-Golay window; drop tests have no valve choice, gas force, force offset, grouping,
+    baselines or equivalent valves), and a damper-test option given for drop tests is refused
+    naming it: on main, --valve foo or --gas-pressure 1 MPa fitted drop tests as if not given,
+    and --bootstrap -1 was an unexpected IndexError (exit 1)."""
+    out = tmp_path / ("fitted.toml" if command == "fit" else "an")
+    args = [command, str(trace_files[0]), "--out", str(out), option]
+    code = main(args + ([] if value is None else [value]))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith(f"error: {option}: got "), err
+    assert not out.exists()
+
+
 def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err

@@ -84,6 +84,9 @@ def test_non_uniform_sampling_and_bad_parameters(noisy):
         )
     with pytest.raises(InputError, match="polyorder"):
         savgol_velocity(noisy.time, noisy.stroke, window=2e-4)
+    for order in (0, -1, 1.5, True):  # order 0 gave zero velocity everywhere, silently
+        with pytest.raises(InputError, match="savgol order"):
+            savgol_velocity(noisy.time, noisy.stroke, order=order)
 
 
 def test_error_and_lag_on_a_simulated_drop(kang):

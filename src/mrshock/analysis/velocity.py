@@ -72,10 +72,21 @@ def _window_samples(window: float, dt: float, order: int) -> int:
     return n
 
 
-def parse_window(text) -> dict:
+def check_order(order, name: str = "savgol order") -> int:
+    """A Savitzky-Golay polynomial order: a whole number >= 1 (the fit's slope is the velocity,
+    which a polynomial of order 0 has not: it would give zero everywhere); InputError naming
+    ``name`` otherwise."""
+    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 1:
+        raise InputError(
+            name, order, "a whole number >= 1 (the local polynomial's slope is the velocity)"
+        )
+    return int(order)
+
+
+def parse_window(text, name: str = "savgol window") -> dict:
     """A Savitzky-Golay window from the command line: ``"20 ms"`` (a duration with its unit) ->
     ``{"window": 0.02}``; ``"21"`` or ``"21 samples"`` -> ``{"samples": 21}``; ``"auto"`` or None
-    -> ``{}`` (chosen from the signal, :func:`auto_window`)."""
+    -> ``{}`` (chosen from the signal, :func:`auto_window`); errors name ``name``."""
     from ..units import parse_quantity
 
     if text is None or str(text).strip().lower() in ("", "auto"):
@@ -83,8 +94,13 @@ def parse_window(text) -> dict:
     t = str(text).strip()
     count = t.removesuffix("samples").removesuffix("sample").strip()
     if count.isdigit():
+        if int(count) < 1:
+            raise InputError(name, t, "a duration > 0 or at least one sample")
         return {"samples": int(count)}
-    return {"window": parse_quantity(t, "time", "savgol window")}
+    window = parse_quantity(t, "time", name)
+    if not window > 0:
+        raise InputError(name, t, "a duration > 0 or at least one sample")
+    return {"window": window}
 
 
 def auto_window(trace, order: int = SAVGOL_ORDER) -> float:
@@ -125,6 +141,7 @@ def savgol_velocity(
     samples : int, optional
         Window length in samples (odd, more than ``order``); overrides ``window``.
     """
+    order = check_order(order)
     dt = uniform_step(time)
     if samples is not None:
         if samples <= order or samples % 2 == 0:

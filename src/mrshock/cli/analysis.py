@@ -104,11 +104,41 @@ def _read(traces, columns, units, fill_gaps, sample_rate=None, force_offset="mea
 
 
 def _velocity_options(savgol_window, savgol_order, velocity):
-    from ..analysis.velocity import parse_window
+    """The Savitzky-Golay options of the velocity estimate, checked whether or not it uses them."""
+    from ..analysis.velocity import check_order, parse_window
 
-    if velocity == "fusion":
-        return {}
-    return {**parse_window(savgol_window), "order": savgol_order}
+    window = parse_window(savgol_window, "--savgol-window")
+    options = {**window, "order": check_order(savgol_order, "--savgol-order")}
+    return {} if velocity == "fusion" else options
+
+
+#: Options that only damper tests read, with their defaults (``analyze`` takes the first three).
+_DAMPER_OPTIONS = {
+    "--valve": "paper",
+    "--gas-pressure": None,
+    "--force-offset": "mean",
+    "--group": "current",
+    "--baselines": True,
+    "--equivalent-gaps": None,
+}
+
+
+def _refuse_damper_options(kind: str, given: dict) -> None:
+    """Drop tests read none of the damper-test options: one given away from its default is
+    refused, naming it (it would pass unused, and the user would believe it applied)."""
+    from ..errors import InputError
+
+    if kind == "damper":
+        return
+    for option, value in given.items():
+        if value != _DAMPER_OPTIONS[option]:
+            if option == "--baselines":
+                option, value = "--no-baselines", "given"
+            raise InputError(
+                option,
+                value,
+                f"no {option} for drop tests (an option of damper tests: traces with a force column)",
+            )
 
 
 def _kind(trs) -> str:
@@ -124,7 +154,7 @@ def _gas(gas_pressure):
     from ..units import parse_quantity
 
     return (
-        None if gas_pressure is None else parse_quantity(gas_pressure, "pressure", "gas-pressure")
+        None if gas_pressure is None else parse_quantity(gas_pressure, "pressure", "--gas-pressure")
     )
 
 
@@ -246,8 +276,11 @@ def analyze(
     meta = {"provenance": command_provenance({"design": design, "traces": traces})}
     d = resolve(design)
     vel_opts = _velocity_options(savgol_window, savgol_order, velocity)
+    gas = _gas(gas_pressure)
     trs = _read(traces, columns, units, fill_gaps, sample_rate, force_offset)
     measured = [*traces, *_sidecars(traces)]  # the results never replace them
+    given = {"--valve": valve, "--gas-pressure": gas_pressure, "--force-offset": force_offset}
+    _refuse_damper_options(_kind(trs), given)
     if _kind(trs) == "damper":
         from ..analysis.damper import compare_damper
 
@@ -259,7 +292,7 @@ def analyze(
                 windows=window or (),
                 velocity_method=velocity,
                 velocity_options=vel_opts,
-                gas_pressure=_gas(gas_pressure),
+                gas_pressure=gas,
             )
             for tr in trs
         ]
@@ -414,8 +447,21 @@ def fit(
     if params is not None and not names:
         raise InputError("--params", params, "at least one parameter, e.g. mu,tau0")
     vel_opts = _velocity_options(savgol_window, savgol_order, velocity)
+    if bootstrap < 0:
+        raise InputError("--bootstrap", bootstrap, "a whole number of resamples >= 0 (0: none)")
+    gas = _gas(gas_pressure)
+    gaps = None if equivalent_gaps is None else _gaps(equivalent_gaps)
     trs = _read(traces, columns, units, fill_gaps, sample_rate, force_offset)
     sidecars = _sidecars(traces)
+    given = {
+        "--valve": valve,
+        "--gas-pressure": gas_pressure,
+        "--force-offset": force_offset,
+        "--group": group,
+        "--baselines": baselines,
+        "--equivalent-gaps": equivalent_gaps,
+    }
+    _refuse_damper_options(_kind(trs), given)
     if _kind(trs) == "damper":
         from ..analysis.compare import markdown_table
         from ..analysis.damper import identify_damper, plot_damper
@@ -435,7 +481,7 @@ def fit(
                 losses=losses,
                 velocity_method=velocity,
                 velocity_options=vel_opts,
-                gas_pressure=_gas(gas_pressure),
+                gas_pressure=gas,
                 bootstrap=bootstrap,
                 baselines=baselines,
             )
@@ -443,7 +489,7 @@ def fit(
 
         summary = result.to_record()
         if equivalent_gaps is not None:
-            summary["equivalent_valve"] = _equivalent(d, result, equivalent_gaps)
+            summary["equivalent_valve"] = _equivalent(d, result, equivalent_gaps, gaps)
         _write_summary(out.with_suffix(".json"), summary, provenance)
         out.with_suffix(".md").write_text(markdown_table(result.table()), encoding="utf-8")
         plot_damper(
@@ -616,18 +662,24 @@ def fit(
     _report_findings(findings)
 
 
-def _equivalent(d, result, gaps_text: str) -> list:
-    """Print and return the equivalent-valve family of each 0 A group of a damper fit."""
-    from ..analysis.damper import equivalent_valve
-    from ..errors import InputError
+def _gaps(gaps_text: str) -> list[float]:
+    """The gaps [m] of ``--equivalent-gaps`` ('1,2,4 mm': the last unit for all), parsed before
+    the fit."""
     from ..units import parse_quantity
 
     parts = [p.strip() for p in gaps_text.split(",") if p.strip()]
     unit = parts[-1].split()[-1] if parts and len(parts[-1].split()) > 1 else ""
-    gaps = [
+    return [
         parse_quantity(p if len(p.split()) > 1 else f"{p} {unit}", "length", "--equivalent-gaps")
         for p in parts
     ]
+
+
+def _equivalent(d, result, gaps_text: str, gaps: list[float]) -> list:
+    """Print and return the equivalent-valve family of each 0 A group of a damper fit."""
+    from ..analysis.damper import equivalent_valve
+    from ..errors import InputError
+
     groups = [g for g in result.groups if g.current == 0 and {"mu", "tau_y"} <= set(g.params)]
     if not gaps or not groups:
         raise InputError(
