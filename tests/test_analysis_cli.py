@@ -140,6 +140,20 @@ def test_every_option_is_checked_before_the_work(
     assert not out.exists()
 
 
+@pytest.mark.parametrize("command", ["fit", "analyze"])
+def test_a_trace_given_twice_is_refused(trace_files, tmp_path, capsys, command):
+    """The same file twice (here by another path) would count its samples twice in a fit (its
+    intervals narrower than the data allow) and give two results of one name: refused."""
+    again = tmp_path / "again.csv"
+    again.symlink_to(trace_files[0])
+    out = tmp_path / ("fitted.toml" if command == "fit" else "an")
+    code = main([command, str(trace_files[0]), str(again), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"error: traces: got '{again}', expected each file once"), err
+    assert not out.exists()
+
+
 def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err

@@ -88,8 +88,16 @@ GasOpt = Annotated[
 
 
 def _read(traces, columns, units, fill_gaps, sample_rate=None, force_offset="mean"):
+    """The traces read; a file given twice (by any path) is refused: its samples would count
+    twice in a fit's residuals and narrow its intervals, and two results would share a name."""
     from ..analysis import read_trace
+    from ..errors import InputError
 
+    seen = {}
+    for p in traces:
+        first = seen.setdefault(Path(p).resolve(), p)
+        if first is not p:
+            raise InputError("traces", str(p), f"each file once (it is {first} again)")
     return [
         read_trace(
             p,
