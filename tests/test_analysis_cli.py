@@ -154,6 +154,22 @@ def test_a_trace_given_twice_is_refused(trace_files, tmp_path, capsys, command):
     assert not out.exists()
 
 
+def test_a_bad_trace_among_several_is_named(trace_files, tmp_path, capsys):
+    """Of several traces, the one at fault is named: a NaN row's message named its column only."""
+    text = trace_files[1].read_text(encoding="utf-8").splitlines()
+    header, rows = text[0], text[1:]
+    k = next(j for j, line in enumerate(rows) if not line.startswith("#"))
+    cells = rows[k + 5].split(",")
+    cells[2] = "nan"
+    rows[k + 5] = ",".join(cells)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join([header, *rows]) + "\n", encoding="utf-8")
+    code = main(["analyze", str(trace_files[0]), str(bad), "--out", str(tmp_path / "an")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"error: {bad}: column ") and "NaN in rows" in err, err
+
+
 def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err

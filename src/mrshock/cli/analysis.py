@@ -89,26 +89,34 @@ GasOpt = Annotated[
 
 def _read(traces, columns, units, fill_gaps, sample_rate=None, force_offset="mean"):
     """The traces read; a file given twice (by any path) is refused: its samples would count
-    twice in a fit's residuals and narrow its intervals, and two results would share a name."""
+    twice in a fit's residuals and narrow its intervals, and two results would share a name. Of
+    several files, a fault in one is named with its file (``drop2.csv: column 'p1 [Pa]': ...``)."""
     from ..analysis import read_trace
-    from ..errors import InputError
+    from ..errors import InputError, InvalidValuesError, MrshockError
 
     seen = {}
     for p in traces:
         first = seen.setdefault(Path(p).resolve(), p)
         if first is not p:
             raise InputError("traces", str(p), f"each file once (it is {first} again)")
-    return [
-        read_trace(
-            p,
-            columns=columns,
-            units=units,
-            fill_gaps=fill_gaps,
-            sample_rate=sample_rate,
-            force_offset=force_offset,
-        )
-        for p in traces
-    ]
+    read = []
+    for p in traces:
+        try:
+            read.append(
+                read_trace(
+                    p,
+                    columns=columns,
+                    units=units,
+                    fill_gaps=fill_gaps,
+                    sample_rate=sample_rate,
+                    force_offset=force_offset,
+                )
+            )
+        except MrshockError as exc:
+            if len(traces) == 1 or isinstance(exc, InvalidValuesError) or Path(p).name in str(exc):
+                raise
+            raise type(exc)(f"{p}: {exc.name}", exc.value, exc.expected) from None
+    return read
 
 
 def _velocity_options(savgol_window, savgol_order, velocity):
