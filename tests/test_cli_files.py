@@ -131,6 +131,25 @@ def test_drop_batch_over_an_existing_summary(capsys, tmp_path):
     assert_refused(code, err, "summary.csv")
 
 
+@pytest.mark.parametrize(
+    "args,words",
+    [
+        (["drop", "kang2021", "--sink-speed", "2", "--current", "5"], "--current"),
+        (["drop", "kang2021", "--sink-speed", "1,2", "--current", "5"], "--current"),
+        (["drop", "kang2021", "--sink-speed", "2", "--duration", "-1"], "--duration"),
+        (["losses", "kang2021", "--method", "handbook", "--velocity", "nan"], "--velocity"),
+        (["losses", "kang2021", "--method", "handbook", "--velocity", "-1"], "--velocity"),
+    ],
+)
+def test_refused_input_leaves_no_output_folder(capsys, tmp_path, args, words):
+    """Input refused by the solver's own checks leaves nothing behind: drop and losses created
+    their (empty) output folder before them; losses took a negative --velocity as its size."""
+    out = tmp_path / "new" / "out"
+    code, _, err = run(capsys, *args, "--out", out)
+    assert_refused(code, err, words)
+    assert not (tmp_path / "new").exists()
+
+
 @pytest.mark.parametrize("command", [["report"], ["analyze", EXAMPLE]])
 def test_report_and_analysis_refuse_a_folder_with_files(capsys, tmp_path, command):
     (tmp_path / "notes.txt").write_text("mine")

@@ -103,8 +103,7 @@ def drop(
         if single
         else ["summary.csv"]
     )
-    out = output_folder(out, "--out", force, names=names)
-    out.mkdir(parents=True, exist_ok=True)
+    out = output_folder(out, "--out", force, names=names)  # created once the drops are done
     if single:
         res = simulate_drop(
             d,
@@ -140,6 +139,7 @@ def drop(
         limit_load_factor=limit_load_factor,
         progress=sys.stderr.isatty(),
     )
+    out.mkdir(parents=True, exist_ok=True)
     path = out / "summary.csv"
     table.to_csv(path, index=False)
     typer.echo(json.dumps({"drops": len(table), "summary": str(path)}))

@@ -55,6 +55,7 @@ def losses(
     from ..design import design_text
     from ..designs import resolve
     from ..errors import InputError
+    from ..inputs import MAX_STROKE_VELOCITY
     from ..provenance import stamp_toml
     from ..results import design_changes
 
@@ -68,6 +69,13 @@ def losses(
         raise InputError("--mode", mode, "compression, rebound or both")
     if method not in ("handbook", "cfd"):
         raise InputError("--method", method, "handbook or cfd")
+    if velocity is not None and not 0 < velocity <= MAX_STROKE_VELOCITY:  # NaN too
+        raise InputError(
+            "--velocity",
+            velocity,
+            f"a stroke speed > 0 and at most {MAX_STROKE_VELOCITY:g} m/s (--mode sets the "
+            "direction)",
+        )
     names = ["losses.json"]
     if method == "cfd":
         names += [*modes, *(f"fields_{m}.png" for m in modes)]
@@ -77,16 +85,17 @@ def losses(
             write_design, "--write-design", force, suffixes=(".toml",), inputs=[design]
         )
         base = design_text(design)  # read now: the file may go or change during a CFD run
-    out.mkdir(parents=True, exist_ok=True)
     results, summary = [], {}
     speeds = [
         velocity if velocity is not None else (2.5 if m == "compression" else 1.33) for m in modes
     ]
     cases = list(zip(modes, speeds))
     if method == "cfd":  # both modes at once: one OpenFOAM process each, in its own folder
+        out.mkdir(parents=True, exist_ok=True)
         computed = _run_cfd(d, cases, out, cells_across_gap, iterations, average_iterations)
     else:
         computed = run_loss_cases(d, cases, "handbook")
+        out.mkdir(parents=True, exist_ok=True)  # once there is something to write
     for (m, _), r in zip(cases, computed, strict=True):
         if method == "handbook":
             summary[m] = r.to_record()
