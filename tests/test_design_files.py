@@ -292,3 +292,15 @@ def test_a_binary_input_file_is_refused_naming_it(capsys, tmp_path, role):
     assert err.count("\n") == 1 and err.startswith("error: ") and "Traceback" not in err, err
     assert str(path) in err and "not UTF-8 text: byte 0xff at offset 2" in err, err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("bad", [5, None, 2.5, ["kang2021"]])
+def test_a_design_or_rig_of_the_wrong_type_is_named(kang, bad):
+    """load_design and the rig argument of the drop simulator name what they got (a TypeError of
+    pathlib's before)."""
+    with pytest.raises(DesignError, match=rf"^design: got 'a {type(bad).__name__}', expected"):
+        mrshock.load_design(bad)
+    with pytest.raises(DesignError, match=rf"^rig: got 'a {type(bad).__name__}', expected"):
+        mrshock.simulate_drop(kang, bad, sink_speed=2.0)
+    with pytest.raises(DesignError, match=rf"^rig: got 'a {type(bad).__name__}', expected"):
+        mrshock.load_rig(bad)

@@ -340,6 +340,12 @@ def load_design(source: str | Path) -> Design:
     """
     if isinstance(source, str) and source in BUILTIN_DESIGNS:
         return _builtin(source)
+    if not isinstance(source, (str, Path)):
+        raise DesignError(
+            "design",
+            f"a {type(source).__name__}",
+            f"a built-in design name {list(BUILTIN_DESIGNS)} or a design file's path",
+        )
     from .inputs import read_text
 
     path = Path(source)

@@ -540,6 +540,12 @@ def load_rig(spec: str | Path = "kang2021") -> Rig:
     """
     if isinstance(spec, Rig):
         return spec
+    if not isinstance(spec, (str, Path)):
+        raise DesignError(
+            "rig",
+            f"a {type(spec).__name__}",
+            f"a Rig, a built-in rig name {list(BUILTIN_RIGS)} or a rig file's path",
+        )
     if str(spec) in BUILTIN_RIGS:
         return _builtin_rig(str(spec))
     return _rig_from_text(*_read_rig_file(spec), spec)
