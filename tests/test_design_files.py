@@ -304,3 +304,24 @@ def test_a_design_or_rig_of_the_wrong_type_is_named(kang, bad):
         mrshock.simulate_drop(kang, bad, sink_speed=2.0)
     with pytest.raises(DesignError, match=rf"^rig: got 'a {type(bad).__name__}', expected"):
         mrshock.load_rig(bad)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda d: mrshock.pressure_drop(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.flow_split(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.compression_forces(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.simulate_drops(d, sink_speed=[1.0, 2.0, 3.0], current=[0.0, 1.0]),
+    ],
+)
+def test_arrays_that_do_not_broadcast_are_named(kang, call):
+    """Velocities and currents (a batch's conditions) of shapes that do not broadcast: an
+    InputError naming both and their shapes (numpy's bare ValueError before)."""
+    with pytest.raises(InputError, match=r"current: got 'shapes \(3,\) and \(2,\)', expected"):
+        call(kang)
+
+
+def test_an_empty_batch_is_named(kang):
+    with pytest.raises(InputError, match=r"^sink_speed: got \[\], expected at least one value"):
+        mrshock.simulate_drops(kang, sink_speed=[])

@@ -53,6 +53,19 @@ def finite_array(value, name: str) -> np.ndarray:
     return arr
 
 
+def broadcast_shape(shapes: dict) -> tuple:
+    """The broadcast shape of named arrays' shapes (``{"stroke_velocity": (3,), "current":
+    (2,)}``); InputError naming them and their shapes if they do not broadcast."""
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        raise InputError(
+            ", ".join(shapes),
+            "shapes " + " and ".join(str(tuple(s)) for s in shapes.values()),
+            "arrays that broadcast against each other (along each axis equal lengths or 1)",
+        ) from None
+
+
 def finite_value(value, name: str):
     """``value`` itself if it is a finite Python float (the fast path of a scalar call, no
     array made), else :func:`finite_array` of it (which judges it)."""

@@ -47,6 +47,7 @@ from .hydraulics import (
 )
 from .inputs import (
     MAX_STROKE_VELOCITY,
+    broadcast_shape,
     finite_array,
     loss_model,
     stroke_velocity_array,
@@ -1173,7 +1174,9 @@ def _shape(a, b) -> tuple:
     """np.broadcast_shapes(a.shape, b.shape), quick for the common cases."""
     if a.shape == b.shape or b.ndim == 0:
         return a.shape
-    return b.shape if a.ndim == 0 else np.broadcast_shapes(a.shape, b.shape)
+    if a.ndim == 0:
+        return b.shape
+    return broadcast_shape({"stroke_velocity": a.shape, "current": b.shape})
 
 
 def _rows(a, shape, full_rows: bool):
@@ -1553,6 +1556,7 @@ def compression_forces(design, stroke_velocity, current=0.0, losses: str = "tota
             "a compression velocity >= 0 m/s (Eq 16-18 are for compression)",
         )
     i = finite_array(current, "current")
+    broadcast_shape({"stroke_velocity": np.shape(v), "current": i.shape})
     k = valve_constants(design, loss_model(losses))
     if design.fluid.viscosity_curve is not None:  # mu(H(I)): C1 and Yang's c per current
         mu = design.viscosity_at_current(i)

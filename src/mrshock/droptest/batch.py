@@ -10,7 +10,7 @@ import numpy as np
 
 from .._jit import compile_kernel, free_cores
 from ..errors import InputError, RangeError
-from ..inputs import finite_array
+from ..inputs import broadcast_shape, finite_array
 from . import dynamics as dy
 from .controllers import controller_from
 from .prepare import (
@@ -113,6 +113,9 @@ def simulate_drops(
         raise InputError("duration", duration, "a time > 0 s")
     start = {"sink_speed": sink_speed, "drop_height": drop_height, "impact_energy": impact_energy}
     given = {k: finite_array(v, k) for k, v in start.items() if v is not None}
+    for k, v in given.items():
+        if v.size == 0:
+            raise InputError(k, [], "at least one value")
     ms = finite_array(rig.sprung_mass if sprung_mass is None else sprung_mass, "sprung_mass")
     mu = finite_array(
         rig.unsprung_mass if unsprung_mass is None else unsprung_mass, "unsprung_mass"
@@ -131,7 +134,9 @@ def simulate_drops(
             bad = cur[(cur < lo) | (cur > hi)].flat[0]
             raise RangeError("current", f"{bad:g} A", f"a current within {lo:g} to {hi:g} A")
         ctrl = None
-    arrays = np.broadcast_arrays(*given.values(), cur, ms, mu)
+    named = {**given, "current": cur, "sprung_mass": ms, "unsprung_mass": mu}
+    broadcast_shape({k: np.shape(a) for k, a in named.items() if np.ndim(a)})
+    arrays = np.broadcast_arrays(*named.values())
     cond = arrays[0].ravel()
     cur_b, ms_b, mu_b = (a.ravel().astype(float) for a in arrays[-3:])
     v0 = np.asarray(
