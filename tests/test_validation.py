@@ -565,3 +565,30 @@ def test_error_label_is_called_name_not_field():
     err = DesignError(name="field.kind", value="magic", expected="one of ['circuit', 'fem']")
     assert err.name == "field.kind" and not hasattr(err, "field")
     assert str(err) == "field.kind: got 'magic', expected one of ['circuit', 'fem']"
+
+
+@pytest.mark.parametrize("current", ["1 A", lambda t, s: 1.0, {"I": 1.0}])
+def test_a_current_that_is_no_number_is_named(current):
+    """simulate_drop's constant current given as text or a function: an InputError naming the
+    current (float()'s bare ValueError/TypeError before)."""
+    with pytest.raises(InputError, match=r"^current: got .*, expected a number"):
+        mrshock.simulate_drop("kang2021", sink_speed=2.0, current=current)
+
+
+def test_the_studies_take_a_design_name_as_the_model_functions_do(kang):
+    """simulate_drop, simulate_drops and sweep resolve a built-in name or a design file like
+    pressure_drop does; field_strength (below mrshock.design) names what it got. All were an
+    AttributeError of the str."""
+    by_name = mrshock.simulate_drop("kang2021", sink_speed=2.0, duration=0.3)
+    by_design = mrshock.simulate_drop(kang, sink_speed=2.0, duration=0.3)
+    assert by_name.summary.peak_strut_force == by_design.summary.peak_strut_force
+    table = mrshock.simulate_drops("kang2021", sink_speed=[2.0], duration=0.3)
+    assert table["peak_strut_force [N]"].iloc[0] == pytest.approx(
+        by_design.summary.peak_strut_force, rel=1e-9
+    )
+    with pytest.raises(DesignError, match=r"^design: got 'a str', expected a Design"):
+        mrshock.field_strength("kang2021", 1.0)  # below the resolver's layer: named, at least
+    rows = mrshock.sweep("kang2021", {"geometry.orifice_gap": [2.45e-3]})
+    assert rows["off_state_force [N]"].iloc[0] == pytest.approx(
+        float(mrshock.damping_force(kang, 2.0, 0.0)), rel=1e-12
+    )

@@ -23,6 +23,7 @@ import numpy as np
 from ._figures import colormap, new_figure, save_figure
 from .bounds import BOUNDS
 from .checks import SEVERITIES, block_up_velocity, check_design
+from .design import as_design
 from .errors import InputError, MrshockError, SolverError
 from .hydraulics import entry_length, reynolds_number
 from .inputs import finite_array
@@ -138,8 +139,9 @@ def sweep(
 
     Parameters
     ----------
-    design : Design
-        The base design; each row changes only the varied fields.
+    design : Design, str or path
+        The base design (or a built-in name or design file); each row changes only the varied
+        fields.
     variations : mapping
         E.g. ``{"geometry.orifice_gap": [1.5e-3, 2e-3, 2.5e-3]}`` (SI).
     velocity : float
@@ -167,6 +169,8 @@ def sweep(
         unknown field, or more combinations than ``max_combinations``.
     """
     import pandas as pd
+
+    design = as_design(design)
 
     for path in variations:
         if path not in VARIABLE_FIELDS:

@@ -138,4 +138,10 @@ def field_strength(design, current):
     ndarray
         H [A/m], the shape of ``current``.
     """
+    if not hasattr(design, "field_strength"):  # below mrshock.design: no resolver here
+        raise DesignError(
+            "design",
+            f"a {type(design).__name__}",
+            "a Design (mrshock.load_design reads a built-in name or a design file)",
+        )
     return design.field_strength(current)

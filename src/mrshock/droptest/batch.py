@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from .._jit import compile_kernel, free_cores
+from ..design import as_design
 from ..errors import InputError, RangeError
 from ..inputs import broadcast_shape, finite_array
 from . import dynamics as dy
@@ -83,6 +84,7 @@ def simulate_drops(
     """
     import pandas as pd
 
+    design = as_design(design)
     if isinstance(rig, (list, tuple)):
         frames = [
             simulate_drops(

@@ -145,7 +145,11 @@ def controller_from(controller=None, current=None):
     if controller is not None and current is not None:
         raise InputError("controller", controller, "either a controller or a current, not both")
     if controller is None:
-        return ConstantCurrent(0.0 if current is None else float(current))
+        try:
+            return ConstantCurrent(0.0 if current is None else float(current))
+        except (TypeError, ValueError):  # text ("1 A"), a function, ...
+            finite_array(current, "current")  # raises the InputError naming it
+            raise
     if isinstance(controller, str):
         if controller not in CONTROLLERS:
             raise InputError("controller", controller, f"one of {sorted(CONTROLLERS)}")

@@ -17,6 +17,7 @@ from dataclasses import replace
 import numpy as np
 
 from .._jit import compile_kernel
+from ..design import as_design
 from ..errors import InputError
 from ..inputs import finite_value
 from . import dynamics as dy
@@ -94,7 +95,8 @@ def simulate_drop(
 
     Parameters
     ----------
-    design : Design
+    design : Design, str or path
+        A :class:`~mrshock.design.Design`, a built-in design name or a design TOML file.
     rig : Rig, str or path
         A :class:`~mrshock.droptest.rig.Rig`, a built-in rig name or a rig TOML file.
     sink_speed, drop_height, impact_energy : float
@@ -134,6 +136,7 @@ def simulate_drop(
     """
     import pandas as pd
 
+    design = as_design(design)
     for name, value in (
         ("sink_speed", sink_speed),
         ("drop_height", drop_height),
