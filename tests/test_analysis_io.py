@@ -179,6 +179,17 @@ def test_sample_rate_too_low_for_the_event(tmp_path):
         read_trace(path)
 
 
+def test_a_step_in_the_stroke_is_too_short_an_event(tmp_path):
+    """Stroke onset and peak in one sample (a two-row trace): the rate the event needs cannot be
+    told (it was printed as 5e+301 Hz); the message gives the samples only."""
+    frame = pd.DataFrame({"time [s]": [0.0, 4e-4], "s [m]": [0.0, 0.1], "dP [Pa]": [0.0, 1e5]})
+    path = _csv(tmp_path, frame)
+    with pytest.raises(InputError) as exc:
+        read_trace(path)
+    assert str(exc.value).startswith("sample rate: got '2500 Hz (0 samples from stroke onset")
+    assert str(exc.value).endswith("expected at least 50 samples in the compression")
+
+
 def test_bad_mapping_options(tmp_path):
     t, s, p1, p2 = _signals()
     path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))

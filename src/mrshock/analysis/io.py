@@ -476,11 +476,13 @@ def check_sample_rate(
     if n < min_samples:
         duration = time[peak] - time[onset]
         rate = (time.size - 1) / (time[-1] - time[0])
+        # the rate the event needs, from its duration; an onset in the peak's own sample (two
+        # rows, a step) has none to tell it
+        needed = f", i.e. at least {min_samples / duration:.4g} Hz for this event" if n else ""
         raise InputError(
             "sample rate",
             f"{rate:.4g} Hz ({n} samples from stroke onset, row {onset}, to peak, row {peak})",
-            f"at least {min_samples} samples in the compression, i.e. at least "
-            f"{min_samples / max(duration, 1e-300):.4g} Hz for this event",
+            f"at least {min_samples} samples in the compression{needed}",
         )
 
 
