@@ -190,6 +190,22 @@ def test_a_step_in_the_stroke_is_too_short_an_event(tmp_path):
     assert str(exc.value).endswith("expected at least 50 samples in the compression")
 
 
+@pytest.mark.parametrize("second", ["s [m]", "s [mm]", "stroke [mm]"])
+def test_two_columns_for_one_signal_are_refused(tmp_path, second):
+    """Two columns that both name the stroke (a repeated header, another unit, an alias): the
+    first was used silently; now the user is asked to map one, and a mapping is obeyed."""
+    t, s, p1, p2 = _signals()
+    text = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    lines = text.read_text(encoding="utf-8").splitlines()
+    lines = [f"{lines[0]},{second}"] + [f"{line},0" for line in lines[1:]]
+    text.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with pytest.raises(
+        InputError, match=r"^columns for stroke: got 's \[m\] and .*', expected one"
+    ):
+        read_trace(text)
+    assert read_trace(text, columns="stroke=s [m]").stroke == pytest.approx(s, abs=1e-12)
+
+
 def test_bad_mapping_options(tmp_path):
     t, s, p1, p2 = _signals()
     path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))

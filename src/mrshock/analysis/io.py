@@ -246,15 +246,17 @@ def _resolve(df, columns: dict, units: dict):
     """signal -> (file column, unit) from the mapping, the header "name [unit]" and aliases."""
     header = {}
     for col in df:
-        m = _HEADER.match(str(col))
+        # a repeated name is read as "name.1", "name.2": the same signal as its first
+        first = re.sub(r"\.\d+$", "", str(col))
+        m = _HEADER.match(first if first in df else str(col))
         name, unit = (m["name"], m["unit"].strip()) if m else (str(col).strip(), None)
         header[str(col)] = (name, unit)
     by_name = {}
     for col, (name, _unit) in header.items():
         key = name.lower()
         signal = key if key in SIGNALS else ALIASES.get(key)
-        if signal is not None and signal not in by_name:
-            by_name[signal] = col
+        if signal is not None:
+            by_name.setdefault(signal, []).append(col)
     resolved = {}
     for signal in SIGNALS:
         if signal in columns:
@@ -265,7 +267,13 @@ def _resolve(df, columns: dict, units: dict):
                     f"column for {signal}", wanted, f"a column of the file, one of {list(header)}"
                 )
         elif signal in by_name:
-            col = by_name[signal]
+            if len(by_name[signal]) > 1:  # which one is meant is the user's to say
+                raise InputError(
+                    f"columns for {signal}",
+                    " and ".join(by_name[signal]),
+                    f"one column (map one with --columns {signal}=NAME or a sidecar [columns])",
+                )
+            col = by_name[signal][0]
         else:
             continue
         unit = units.get(signal, header[col][1])
