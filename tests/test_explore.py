@@ -93,6 +93,15 @@ def test_explore_bad_conditions_exit_2_before_the_sweep(tmp_path, capsys, extra,
     assert not out.exists()
 
 
+def test_a_fractional_coil_count_is_an_invalid_row(kang):
+    """2.5 coils: vary_coils took int(2.5) = 2 and the row showed 2.5 beside the 2-coil forces."""
+    table = sweep(kang, {"geometry.coil.count": [2.0, 2.5]})
+    assert table["error"].iloc[0] == ""
+    assert table["worst_check"].iloc[1] == "invalid"
+    assert "geometry.coil.count: got 2.5, expected a whole number" in table["error"].iloc[1]
+    assert np.isnan(table["controllable_force [N]"].iloc[1])
+
+
 def test_sweep_refuses_a_huge_grid_and_says_the_count(kang):
     grid = {
         "geometry.orifice_gap": np.linspace(1e-3, 3e-3, 20001),

@@ -240,14 +240,14 @@ def _si(path):
 def _variant(design, changes):
     from .magnetics.circuit import vary_coils
 
-    coils = {
-        p: changes.pop(p) for p in ("geometry.coil.count", "geometry.pole_scale") if p in changes
-    }
-    for p in _INTEGER_FIELDS:
+    for p in _INTEGER_FIELDS:  # before the coil count goes to vary_coils (which took 2.5 as 2)
         if p in changes:
             if changes[p] != round(changes[p]):
                 raise InputError(p, changes[p], "a whole number")
             changes[p] = round(changes[p])
+    coils = {
+        p: changes.pop(p) for p in ("geometry.coil.count", "geometry.pole_scale") if p in changes
+    }
     d = design.updated(changes) if changes else design
     return vary_coils(d, **{p.split(".")[-1]: v for p, v in coils.items()}) if coils else d
 

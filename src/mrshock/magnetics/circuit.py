@@ -651,6 +651,8 @@ def vary_coils(design, count: int | None = None, pole_scale: float | None = None
     g = design.geometry
     poles = g.pole_lengths
     if count is not None:
+        if count != int(count):
+            raise DesignError("geometry.coil.count", count, "a whole number of coils")
         count = int(count)
         if count < 1:
             raise DesignError("geometry.coil.count", count, "at least 1 coil")
