@@ -102,6 +102,19 @@ def test_a_fractional_coil_count_is_an_invalid_row(kang):
     assert np.isnan(table["controllable_force [N]"].iloc[1])
 
 
+def test_explore_refuses_a_field_varied_twice(tmp_path, capsys):
+    """The second --vary of a field replaced the first, unsaid."""
+    out = tmp_path / "o"
+    vary = ["--vary", "geometry.orifice_gap=2,2.45 mm", "--vary", "geometry.orifice_gap=3 mm"]
+    code = main(["explore", "kang2021", *vary, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(
+        "error: --vary: got 'geometry.orifice_gap=3 mm', expected each field once"
+    )
+    assert not out.exists()
+
+
 def test_sweep_refuses_a_huge_grid_and_says_the_count(kang):
     grid = {
         "geometry.orifice_gap": np.linspace(1e-3, 3e-3, 20001),

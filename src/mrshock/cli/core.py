@@ -218,6 +218,7 @@ def explore(
     too; the entry takes up the length the poles give. Figures show each field in the unit given
     in --vary."""
     from .._files import output_folder
+    from ..errors import InputError
     from ..explore import (
         MAX_COMBINATIONS,
         METRICS,
@@ -230,7 +231,12 @@ def explore(
     figures = ("controllable_force", "dynamic_range", "off_state_force")
     out = output_folder(out, "--out", force, names=["sweep.csv", *(f"{m}.png" for m in figures)])
     d = _design(design)
-    variations = dict(parse_variation(v) for v in vary)
+    variations = {}
+    for text in vary:
+        path, values = parse_variation(text)
+        if path in variations:  # the later would replace the earlier, unsaid
+            raise InputError("--vary", text, f"each field once ({path} is varied already)")
+        variations[path] = values
     units = dict(variation_unit(v) for v in vary)
     table = sweep(
         d,
