@@ -201,6 +201,25 @@ def test_messages_name_the_flag_not_the_python_argument(capsys, tmp_path):
     assert code == 2 and err.startswith("error: --max-velocity: got 0.0"), err
 
 
+@pytest.mark.parametrize(
+    "option,value",
+    [
+        ("--max-velocity", "-1"),
+        ("--max-velocity", "0"),
+        ("--max-velocity", "nan"),
+        ("--max-velocity", "1e9"),
+        ("--max-current", "-1"),
+        ("--max-current", "nan"),
+    ],
+)
+def test_check_refuses_a_bad_duty_as_input(capsys, option, value):
+    """A negative or zero duty was an [error] finding with exit 1 (a failed check of a good
+    design), NaN or 1e9 m/s an error naming the Python argument or the valve's stroke_velocity."""
+    code, out, err = run(capsys, "check", "kang2021", option, value)
+    assert code == 2 and err.count("\n") == 1 and not out, err
+    assert err.startswith(f"error: {option}: got "), err
+
+
 def test_controllable_force_legend_hides_no_paper_marker(kang):
     """The paper's markers at 2 m/s (0.5 A design value 0.9025 kN, experiment 0.6137 kN, ...)
     lie outside the legend's box."""

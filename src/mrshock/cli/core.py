@@ -143,7 +143,17 @@ def check(
     values of the file lie outside their hard limits."""
     from ..bounds import every_violation
     from ..checks import check_design
+    from ..errors import InputError
+    from ..inputs import MAX_STROKE_VELOCITY
 
+    if not 0 < max_velocity <= MAX_STROKE_VELOCITY:  # NaN too: bad input, not a finding
+        raise InputError(
+            "--max-velocity",
+            max_velocity,
+            f"a stroke velocity > 0 and at most {MAX_STROKE_VELOCITY:g} m/s",
+        )
+    if max_current is not None and not max_current >= 0:
+        raise InputError("--max-current", max_current, "a current >= 0 A")
     if temperature is not None:
         with every_violation():
             design = _design(design, temperature)
