@@ -112,6 +112,25 @@ def test_no_extrapolation_and_no_model(kang):
         FluidTemperature(activation=-5.0)
 
 
+@pytest.mark.parametrize(
+    "key,value,at,words",
+    [
+        ("activation", "1e9 K", 60.0, "keeps plastic_viscosity within 1e-06 to 1e+09 Pa*s: at 60"),
+        ("yield_stress_coefficient", "10 1/K", -40.0, "keeps initial_yield_stress within"),
+    ],
+)
+def test_a_model_beyond_the_limits_names_its_coefficient(kang, key, value, at, words):
+    """An Andrade B of 1e9 K gives mu = 0 Pa s at 60 degC: the error named plastic_viscosity,
+    '0 Pa*s', which the user wrote as 0.290 Pa*s; now it names the coefficient at fault."""
+    data = design_to_dict(kang)
+    data["fluid"]["temperature_dependence"][key] = value
+    d = design_from_dict(data)
+    with pytest.raises(DesignError) as exc:
+        d.at_temperature(at + C)
+    assert exc.value.name == f"fluid.temperature_dependence.{key}", str(exc.value)
+    assert words in str(exc.value), str(exc.value)
+
+
 def test_design_file_round_trip_and_operating_range_checks(kang):
     data = design_to_dict(kang)
     data["fluid"]["temperature_dependence"]["operating_range"] = ["-20 degC", "50 degC"]

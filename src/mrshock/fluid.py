@@ -323,6 +323,22 @@ class MRFluid:
                 f"{hi - 273.15:g} degC (not extrapolated)",
             )
 
+    def _check_model_value(self, t, coefficient, name, value, given, unit) -> None:
+        """A value the temperature model gives at T [K] within the hard limits of ``fluid.name``,
+        else a DesignError naming the model's ``coefficient`` (B = 1e9 K made mu 0 Pa s at
+        60 degC, refused as if the user's plastic_viscosity were at fault)."""
+        from .bounds import bound_for
+
+        b = bound_for(f"fluid.{name}")
+        lo, hi = b.hard
+        if not lo <= value <= hi:
+            raise DesignError(
+                f"{FluidTemperature.TOML_SECTION}.{coefficient}",
+                f"{given:g} {unit}",
+                f"a model that keeps {name} within {b.range_text(lo, hi)}: at "
+                f"{t - 273.15:g} degC it gives {value / b.scale:.3g} {b.unit}",
+            )
+
     def at_temperature(self, temperature: float, field: str = "temperature") -> MRFluid:
         """This fluid at T [K]: mu by Andrade's law, the yield stress by its factor, both
         re-referenced at T (so ``fluid.at_temperature(T1).at_temperature(T2)`` equals
@@ -347,8 +363,20 @@ class MRFluid:
                 f"{t - 273.15:g} degC (its data hold at {self.temperature - 273.15:g} degC only)",
             )
         self._check_temperature(t, field)
-        factor = math.exp(-model.yield_stress_coefficient * (t - self.temperature))
-        mu = float(andrade_viscosity(t, self.plastic_viscosity, self.temperature, model.activation))
+        with np.errstate(over="ignore"):
+            factor = float(np.exp(-model.yield_stress_coefficient * (t - self.temperature)))
+            mu = float(
+                andrade_viscosity(t, self.plastic_viscosity, self.temperature, model.activation)
+            )
+        self._check_model_value(t, "activation", "plastic_viscosity", mu, model.activation, "K")
+        self._check_model_value(
+            t,
+            "yield_stress_coefficient",
+            "initial_yield_stress",
+            self.initial_yield_stress * factor,
+            model.yield_stress_coefficient,
+            "1/K",
+        )
         return dataclasses.replace(
             self,
             plastic_viscosity=mu,
