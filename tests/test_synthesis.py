@@ -42,6 +42,7 @@ def test_template_reads_with_units():
         ("variables", "geometry.entry_length", ["85 mm", "30 mm"], "low < high"),
         ("variables", "geometry.valve_colour", [1, 2], "variables.geometry.valve_colour"),
         ("ride", "taxi_speed", "1 m/s", "ride.taxi_speed"),
+        ("temperature", "operating_range", ["40 degC", "0 degC"], "the second not below"),
     ],
 )
 def test_bad_requirements_name_the_field(section, key, value, words):
@@ -230,6 +231,29 @@ def test_cli_refuses_bad_scheduler_before_the_run(capsys, tmp_path):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--scheduler" in err[0]
     assert not (tmp_path / "o" / "pareto.csv").exists()
+
+
+@pytest.mark.parametrize(
+    "change,args,words",
+    [
+        ({}, ["--population", "0"], "--population: got 0"),  # was an unexpected ValueError
+        ({}, ["--budget", "1"], "--budget: got 1, expected at least one generation"),
+        ({"base_design": "nope.toml"}, [], "design file: got '"),
+        ({"base_rig": "nope.toml"}, [], "rig: got '"),
+    ],
+)
+def test_cli_refusals_leave_no_output_folder(capsys, tmp_path, change, args, words):
+    """Refused before the run, and without the empty output folder (it was made first)."""
+    text = requirements_template()
+    for key, value in change.items():
+        text = text.replace(f'{key} = "kang2021"', f'{key} = "{tmp_path / value}"')
+    req = tmp_path / "req.toml"
+    req.write_text(text, encoding="utf-8")
+    code = main(["design", "optimize", str(req), "--out", str(tmp_path / "o"), *args])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1 and words in err, err
+    assert all(str(tmp_path / v) in err for v in change.values()), err
+    assert not (tmp_path / "o").exists()
 
 
 def test_missing_requirements_file(capsys, tmp_path):

@@ -58,6 +58,8 @@ def optimize(
     if verify != "none":
         require_extra("distributed", "synthesis")
     from .._files import output_folder
+    from ..design import load_design
+    from ..droptest import load_rig
     from ..errors import InputError
     from ..synthesis import load_requirements
     from ..synthesis import optimize as run
@@ -68,13 +70,15 @@ def optimize(
         raise InputError("--verify", verify, "fem, cfd or none")
     if budget < 1:
         raise InputError("--budget", budget, "a whole number of evaluations >= 1")
+    if population < 1:
+        raise InputError("--population", population, "a whole number of designs >= 1")
     req = load_requirements(requirements)
+    load_design(req.base_design), load_rig(req.base_rig)  # a bad base file: before the folder
     # an interrupted run leaves its checkpoint: --resume continues it, --force starts afresh
     names = ["pareto.csv", "best.toml"] + ([] if resume else ["checkpoint.pkl"])
     out = output_folder(out, "--out", force or resume, names=names)
     if verify != "none" and scheduler:
         check_scheduler(scheduler)  # before the long run, not after it
-    out.mkdir(parents=True, exist_ok=True)
     result = run(
         req,
         budget=budget,

@@ -93,6 +93,8 @@ def run_nsga(
     """
     from pymoo.termination import get_termination
 
+    if pop_size < 1:
+        raise InputError("pop_size", pop_size, "a whole number of designs per generation >= 1")
     if budget < pop_size:
         raise InputError("budget", budget, f"at least one generation ({pop_size} evaluations)")
     if resume:
@@ -125,6 +127,7 @@ def run_nsga(
             if checkpoint is not None:
                 problem, algorithm.problem = algorithm.problem, None
                 tmp = Path(str(checkpoint) + ".tmp")
+                tmp.parent.mkdir(parents=True, exist_ok=True)  # made once there is a generation
                 with open(tmp, "wb") as fh:
                     pickle.dump((algorithm, store), fh)
                 tmp.replace(checkpoint)

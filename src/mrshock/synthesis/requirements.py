@@ -240,6 +240,12 @@ def requirements_from_dict(data, origin="requirements") -> Requirements:
         temperatures = ()
     elif isinstance(temps, list) and len(temps) == 2:
         temperatures = tuple(parse_temperature(t, "temperature.operating_range") for t in temps)
+        if temperatures[1] < temperatures[0]:
+            raise DesignError(
+                "temperature.operating_range",
+                temps,
+                "two temperatures, the second not below the first",
+            )
     else:
         raise DesignError(
             "temperature.operating_range", temps, 'two temperatures, e.g. ["-20 degC", "50 degC"]'
