@@ -38,13 +38,18 @@ def test_existing_output_is_refused(capsys, tmp_path, kind, name):
         (["fmu", "kang2021", "--rig", "nope"], "--rig"),
         (["fmu", "no_such_design"], "design"),
         (["jsbsim", "kang2021", "--location", "0,1"], "--location"),
+        (["jsbsim", "kang2021", "--current-property", ""], "--current-property"),
+        (["jsbsim", "kang2021", "--current-property", "mr current"], "--current-property"),
+        (["jsbsim", "kang2021", "--rig", "nope"], "--rig"),
     ],
 )
 def test_bad_input_exits_2_with_one_line(capsys, tmp_path, args, field):
-    out = tmp_path / ("s.fmu" if args[0] == "fmu" else "g.xml")
+    """Bad input exits 2 before anything is made: an empty or spaced JSBSim property was written
+    into the gear file; a missing rig left the --out folder made (now a new one stays absent)."""
+    out = tmp_path / "new" / ("s.fmu" if args[0] == "fmu" else "g.xml")
     code, _, err = run(capsys, "export", *args, "--out", str(out))
     assert code == 2 and err.count("\n") == 1 and err.startswith(f"error: {field}")
-    assert not out.exists()
+    assert not out.parent.exists()
 
 
 def test_serve_bad_port_exits_2(capsys):

@@ -34,11 +34,13 @@ def fmu(
     [A]; outputs damping, pneumatic, friction, stop and strut force [N], pressure_drop [Pa],
     orifice_flow and bypass_flow [m3/s]. Running it needs Python 3.11+ with mrshock installed."""
     from ..designs import resolve
+    from ..droptest import load_rig
     from ..export.fmu import build_fmu
 
     require_extra("pythonfmu", "export")
-    out = output_file(out, "--out", force, suffixes=(".fmu",), inputs=[design])
-    path = build_fmu(resolve(design), rig, out, force=force)
+    d, r = resolve(design), load_rig(rig)
+    out = output_file(out, "--out", force, suffixes=(".fmu",), inputs=[design], create_parent=False)
+    path = build_fmu(d, r, out, force=force)
     typer.echo(f"written: {path} (FMI 2.0 co-simulation; needs Python with mrshock at run time)")
 
 
@@ -68,10 +70,9 @@ def jsbsim(
     gas table over stroke, valve table over stroke velocity and current (sized to the interpolation
     bound), exact end stop; the current is read from CURRENT_PROPERTY."""
     from ..designs import resolve
+    from ..droptest import load_rig
     from ..errors import InputError
-    from ..export.jsbsim import write_gear
-
-    out = output_file(out, "--out", force, suffixes=(".xml",), inputs=[design])
+    from ..export.jsbsim import check_property, write_gear
     from ..inputs import parse_values
 
     if gear_index < 0:
@@ -79,9 +80,12 @@ def jsbsim(
     xyz = parse_values(location, "--location", "m")
     if xyz.size != 3 or ":" in location:
         raise InputError("--location", location, "three coordinates x,y,z in m")
+    check_property(current_property, "--current-property")
+    d, r = resolve(design), load_rig(rig)
+    out = output_file(out, "--out", force, suffixes=(".xml",), inputs=[design], create_parent=False)
     path, tables = write_gear(
-        resolve(design),
-        rig,
+        d,
+        r,
         out,
         force=force,
         current_property=current_property,

@@ -72,6 +72,7 @@ def build_fmu(design, rig, path, force: bool = False) -> Path:
         files = [save_design(design, tmp / "design.toml"), tmp / "rig.toml"]
         save_rig(rig, files[1])
         built = FmuBuilder.build_FMU(script, dest=tmp / "out.fmu", project_files=files)
+        path.parent.mkdir(parents=True, exist_ok=True)  # once there is something to write
         _complete_description(built, path)
     return path
 

@@ -27,11 +27,13 @@ top-out stroke of the rig, -0.17 mm on the built-in rig's snubber, taken as 0).
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..results import Result, derived, quantity
 from .strut import strut_state
 
@@ -219,6 +221,24 @@ def _num(x):
     return f"{x:.10g}"
 
 
+#: A JSBSim property path: '/'-separated names of letters, digits, '_', '-' and '.', each with
+#: an optional index (``fcs/mr-current-A``, ``fcs/throttle-cmd-norm[0]``).
+_PROPERTY = re.compile(r"[A-Za-z_][\w.\-]*(\[\d+\])?(/[A-Za-z_][\w.\-]*(\[\d+\])?)*")
+
+
+def check_property(name, field: str = "current_property") -> str:
+    """``name`` if it is a JSBSim property path, else InputError naming ``field`` (an empty or
+    spaced name was written into the XML, which JSBSim then cannot bind)."""
+    if not isinstance(name, str) or not _PROPERTY.fullmatch(name):
+        raise InputError(
+            field,
+            name,
+            "a JSBSim property path: names of letters, digits, _ - . separated by /, "
+            "e.g. fcs/mr-current-A",
+        )
+    return name
+
+
 def gear_xml(
     design,
     rig,
@@ -241,6 +261,7 @@ def gear_xml(
     """
     from ..droptest.rig import load_rig
 
+    check_property(current_property)
     rig = load_rig(rig)
     t = tables or gear_tables(design, rig, max_velocity, tolerance)
     unit = f"gear/unit[{int(gear_index)}]"
@@ -330,5 +351,6 @@ def write_gear(design, rig, path, force: bool = False, **options) -> tuple[Path,
     if path.exists() and not force:
         raise InputError("--out", str(path), "a file that does not exist yet (or --force)")
     text, tables = gear_xml(design, rig, **options)
+    path.parent.mkdir(parents=True, exist_ok=True)  # once there is something to write
     path.write_text(text, encoding="utf-8")
     return path, tables
