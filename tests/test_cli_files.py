@@ -111,6 +111,17 @@ def test_fit_creates_the_output_folder(capsys, tmp_path):
     assert mrshock.load_design(out).fluid.plastic_viscosity > 0
 
 
+@needs_example
+@pytest.mark.parametrize("params", ["nu", "rig.colour"])
+def test_fit_refused_leaves_no_output_folder(capsys, tmp_path, params):
+    """A parameter refused after the output checks left --out's new folder made, empty."""
+    out = tmp_path / "new" / "fitted.toml"
+    outs = ["--out", out, "--rig-out", tmp_path / "new" / "rig.toml"]
+    code, _, err = run(capsys, "fit", EXAMPLE, "--params", params, *outs)
+    assert_refused(code, err, "--params")
+    assert not out.parent.exists()
+
+
 def test_drop_over_an_existing_trace(capsys, tmp_path):
     (tmp_path / "trace.csv").write_text("mine")
     args = ["drop", "kang2021", "--sink-speed", "2", "--duration", "0.2", "--out", tmp_path]

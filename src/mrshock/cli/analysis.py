@@ -196,7 +196,9 @@ def _fit_outputs(out: Path, force: bool, inputs, beside, keep=()) -> Path:
     from .._files import output_file
     from ..errors import InputError
 
-    out = output_file(out, "--out", force, suffixes=(".toml",), inputs=inputs, keep=keep)
+    out = output_file(
+        out, "--out", force, suffixes=(".toml",), inputs=inputs, keep=keep, create_parent=False
+    )  # its folder is made once the fit is done
     for suffix in beside:
         other = out.with_suffix(suffix)
         if other.exists() and not force:
@@ -503,6 +505,7 @@ def fit(
             )
         from ..analysis.damper import parameter_unit
 
+        out.parent.mkdir(parents=True, exist_ok=True)
         summary = result.to_record()
         if equivalent_gaps is not None:
             summary["equivalent_valve"] = _equivalent(d, result, equivalent_gaps, gaps)
@@ -586,7 +589,13 @@ def fit(
         from ..droptest.rig import rig_text
 
         rig_out = output_file(
-            rig_out, "--rig-out", force, suffixes=(".toml",), inputs=inputs, keep=sidecars
+            rig_out,
+            "--rig-out",
+            force,
+            suffixes=(".toml",),
+            inputs=inputs,
+            keep=sidecars,
+            create_parent=False,
         )
         rig, rig_base = load_rig(rig), rig_text(rig)  # read now, as the design
         if design_names and rig_out.resolve() == out.resolve():
@@ -634,6 +643,9 @@ def fit(
                 progress=rig_progress,
                 split_channels=True,
             )
+    for written in (out if result else None, rig_out if rig_result else None):
+        if written is not None:
+            written.parent.mkdir(parents=True, exist_ok=True)
     findings = []
     if result is not None:
         from ..design import save_design
