@@ -283,6 +283,15 @@ def test_missing_required_key_is_named():
 # --------------------------------------------------------------------------------------------------
 
 
+@pytest.mark.parametrize("changes", [[1.0], "geometry.orifice_gap=3 mm", 5])
+def test_updated_names_changes_that_are_no_mapping(changes):
+    """A list, text or number in place of the mapping: dict()'s bare TypeError/ValueError."""
+    with pytest.raises(DesignError, match=r"^changes: got 'a \w+', expected a mapping"):
+        KANG.updated(changes)
+    with pytest.raises(DesignError, match=r"^changes: got 'a \w+', expected a mapping"):
+        RIG.updated(changes)
+
+
 def test_updated_takes_mappings_keywords_and_units_alike():
     assert RIG.updated({"sprung_mass": "250 kg"}) == RIG.updated(sprung_mass=250.0)
     assert RIG.updated(gas_volume="0.5 L").gas_volume == pytest.approx(5e-4)

@@ -489,7 +489,14 @@ def validate(obj) -> None:
 def merge_changes(changes: Mapping | None, kw: Mapping) -> dict:
     """``changes`` and keyword changes as one mapping of dotted paths (a path given twice is an
     error)."""
-    merged = dict(changes or {})
+    try:
+        merged = dict(changes or {})
+    except (TypeError, ValueError):  # a list of numbers, a string, ...
+        raise DesignError(
+            "changes",
+            f"a {type(changes).__name__}",
+            'a mapping of dotted field paths to values, e.g. {"fluid.plastic_viscosity": 0.29}',
+        ) from None
     for key, value in kw.items():
         if key in merged:
             raise DesignError(key, value, "each field changed once (given twice)")
