@@ -64,6 +64,25 @@ def test_a_long_row_or_no_header_is_named(tmp_path):
         read_trace(path)
 
 
+@pytest.mark.parametrize(
+    "text,words",
+    [
+        ("time [s],s [m],dP [Pa]\n", "a header and no data lines"),
+        ("time [s];s [m];dP [Pa]\n0;1;2\n1;2;3\n", "one column whose name holds ';'"),
+        ("time [s]\ts [m]\tdP [Pa]\n0\t1\t2\n", "one column whose name holds '\\t'"),
+    ],
+)
+def test_a_header_alone_or_another_separator_is_named(tmp_path, text, words):
+    """A header without data said "missing time ... the file has []"; a file separated by ';' or
+    tabs said "missing time" beside one long column name."""
+    path = tmp_path / "t.csv"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(InputError) as exc:
+        read_trace(path)
+    assert str(exc.value).startswith(f"trace: got '{path}', expected a readable csv table")
+    assert words in str(exc.value), str(exc.value)
+
+
 def test_a_text_column_is_named(tmp_path):
     path = tmp_path / "t.csv"
     path.write_text("time [s],s [m],dP [Pa]\n0,1,x\n1,2,y\n")

@@ -217,6 +217,11 @@ def _read_csv(path: Path) -> dict:
         rows = [r for r in csv.reader(lines, skipinitialspace=True) if r and r != [""]]
     if not rows:
         raise ValueError("no header line")
+    if len(rows) == 1:
+        raise ValueError("a header and no data lines")
+    sep = next((c for c in (";", "\t") if len(rows[0]) == 1 and c in rows[0][0]), None)
+    if sep is not None:  # a spreadsheet's export in a locale that separates by ';' or tab
+        raise ValueError(f"one column whose name holds {sep!r}: values separated by commas")
     header, width = [], len(rows[0])
     for name in rows[0]:
         unique, k = name, 0
