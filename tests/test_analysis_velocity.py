@@ -89,6 +89,15 @@ def test_non_uniform_sampling_and_bad_parameters(noisy):
             savgol_velocity(noisy.time, noisy.stroke, order=order)
 
 
+def test_a_window_longer_than_the_trace_gives_its_span(noisy):
+    """Time written in s under a "[ms]" header makes a 1 s drop 1 ms long; the fusion's 5 ms
+    stroke window then exceeds the trace, and the message named only sample counts."""
+    t = (noisy.time - noisy.time[0]) * 1e-3  # the unit slip
+    span = f"{t[-1]:.4g}".replace(".", r"\.")
+    with pytest.raises(InputError, match=rf"samples over {span} s: is the time column's unit"):
+        savgol_velocity(t, noisy.stroke, window=5 * t[-1])
+
+
 def test_error_and_lag_on_a_simulated_drop(kang):
     """A simulated drop (1538 J, 0 A) measured by the simulator's default sensors at 2.5 kHz:
     measured about 22 mm/s (Savitzky-Golay) and 2.3 mm/s (fusion) RMS, no lag."""

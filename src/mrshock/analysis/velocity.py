@@ -153,11 +153,13 @@ def savgol_velocity(
     else:
         n = _window_samples(window, dt, order)
     stroke = np.asarray(stroke, dtype=float)
-    if n > stroke.size:
+    if n > stroke.size:  # the trace's span says whether its time unit is at fault
+        span = (stroke.size - 1) * dt
         raise InputError(
             "savgol window",
             f"{window:g} s ({n} samples)",
-            f"at most the trace length ({stroke.size} samples)",
+            f"at most the trace length ({stroke.size} samples over {span:.4g} s: is the time "
+            "column's unit right?)",
         )
     return savgol_derivative(stroke, n, order, dt)
 
