@@ -176,6 +176,30 @@ def test_model_warning_is_one_line_on_stderr(capsys):
     )
 
 
+def test_a_warning_repeated_with_other_values_is_one_line_and_a_count(capsys, monkeypatch):
+    """A fit's refits raised the same model warning with other numbers 15 times: 15 lines on
+    stderr. Now one line per place in the code, and one line counting the rest."""
+    import warnings
+
+    import mrshock.checks
+
+    def noisy(design, *args, **kw):
+        for re_ in (2100, 2200, 2300):
+            text = f"orifice Reynolds number {re_} exceeds 2000"
+            warnings.warn(text, mrshock.ModelRangeWarning, stacklevel=1)
+        warnings.warn("another warning", UserWarning, stacklevel=1)
+        return []
+
+    monkeypatch.setattr(mrshock.checks, "check_design", noisy)
+    code, _, err = run(capsys, "check", "kang2021")
+    assert code == 0
+    assert err.splitlines() == [
+        "warning: orifice Reynolds number 2100 exceeds 2000",
+        "warning: another warning",
+        "warning: 2 more like 'orifice Reynolds number 2100 exceeds 2000', other values",
+    ], err
+
+
 @pytest.mark.parametrize(
     "text,words",
     [

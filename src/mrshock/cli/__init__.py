@@ -195,14 +195,32 @@ def main(argv: list[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     _ARGV[:] = args
 
+    # one line per warning, and one warning per place in the code: a fit's refits raise the same
+    # warning with other numbers (a Reynolds number) dozens of times; the rest are counted
+    more: dict = {}  # place -> [first message, how many more]
+
     def one_line(message, category, filename, lineno, file=None, line=None):
-        print(f"warning: {_one_line(message)}", file=sys.stderr)
+        key = (category, filename, lineno)
+        if key in more:
+            more[key][1] += 1
+            return
+        more[key] = [_one_line(message), 0]
+        print(f"warning: {more[key][0]}", file=sys.stderr)
+
+    def counted():
+        for first, n in more.values():
+            if n:
+                head = first if len(first) <= 48 else first[:45] + "..."
+                print(f"warning: {n} more like '{head}', other values", file=sys.stderr)
 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("once")
             warnings.showwarning = one_line
-            code = _command_line(args)(args=args, prog_name="mrshock", standalone_mode=False)
+            try:
+                code = _command_line(args)(args=args, prog_name="mrshock", standalone_mode=False)
+            finally:
+                counted()
     except MrshockError as exc:
         print(f"error: {_one_line(_flag_names(str(exc), exc.name, args))}", file=sys.stderr)
         return 2
