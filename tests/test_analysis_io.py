@@ -219,6 +219,16 @@ def test_bad_mapping_options(tmp_path):
         read_trace(tmp_path / "nothing.csv")
 
 
+def test_a_signal_mapped_twice_is_refused(tmp_path):
+    """--units stroke=mm,stroke=m read the stroke in m: the later item replaced the earlier."""
+    t, s, p1, p2 = _signals()
+    path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    with pytest.raises(InputError, match=r"^units: got 'stroke=m', expected each signal once"):
+        read_trace(path, units="stroke=mm,stroke=m")
+    with pytest.raises(InputError, match=r"^columns: got 'time=s', expected each signal once"):
+        read_trace(path, columns="time=time,time=s")
+
+
 def test_stroke_resting_at_top_out_is_not_saturation(tmp_path):
     t, s, p1, p2 = _signals()
     s = np.r_[np.zeros(50), s[:-50]]  # at rest on the top-out stop before touchdown

@@ -142,6 +142,8 @@ def parse_mapping(text: str | Mapping | None, option: str) -> dict[str, str]:
             key, sep, value = part.partition("=")
             if not sep or not key.strip():
                 raise InputError(option, part, 'items "signal=value" separated by commas')
+            if key.strip() in items:  # the later would replace the earlier, unsaid
+                raise InputError(option, part, f"each signal once ({key.strip()} is given already)")
             items[key.strip()] = value.strip()
     for key in items:
         if key not in SIGNALS:
