@@ -173,6 +173,10 @@ def test_a_bad_trace_among_several_is_named(trace_files, tmp_path, capsys):
 def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err
+    assert (
+        main(["fit", str(trace_files[0]), "--params", "mu,tau0,mu"]) == 2
+    )  # was fitted as mu,tau0
+    assert "each parameter once (mu is given twice)" in capsys.readouterr().err
     assert main(["analyze", str(trace_files[0]), "--fill-gaps", "-1"]) == 2
     assert "--fill-gaps" in capsys.readouterr().err
 

@@ -464,6 +464,9 @@ def fit(
     names = [] if params is None else [p.strip() for p in params.split(",") if p.strip()]
     if params is not None and not names:
         raise InputError("--params", params, "at least one parameter, e.g. mu,tau0")
+    twice = next((p for j, p in enumerate(names) if p in names[:j]), None)
+    if twice is not None:
+        raise InputError("--params", params, f"each parameter once ({twice} is given twice)")
     vel_opts = _velocity_options(savgol_window, savgol_order, velocity)
     if bootstrap < 0:
         raise InputError("--bootstrap", bootstrap, "a whole number of resamples >= 0 (0: none)")
