@@ -219,6 +219,19 @@ def test_bad_mapping_options(tmp_path):
         read_trace(tmp_path / "nothing.csv")
 
 
+@pytest.mark.parametrize("name", ["run1", "run1.csv"])
+def test_a_folder_for_a_trace_is_named(tmp_path, name):
+    """A folder passed as a trace: its name + .toml was read as its sidecar (here a design file
+    beside it: "sidecar run1.toml: got 'coil'"), or the table reader's Errno 21."""
+    folder = tmp_path / name
+    folder.mkdir()
+    folder.with_suffix(".toml").write_text("[coil]\ncount = 3\n", encoding="utf-8")
+    with pytest.raises(
+        InputError, match=r"^trace: got '.*', expected a CSV or Parquet file \(it is a folder\)"
+    ):
+        read_trace(folder)
+
+
 def test_a_signal_mapped_twice_is_refused(tmp_path):
     """--units stroke=mm,stroke=m read the stroke in m: the later item replaced the earlier."""
     t, s, p1, p2 = _signals()

@@ -617,6 +617,8 @@ def read_trace(
     if isinstance(fill_gaps, bool) or not isinstance(fill_gaps, (int, np.integer)) or fill_gaps < 0:
         raise InputError("fill_gaps", fill_gaps, "a whole number of samples >= 0")
     path = Path(path)
+    if path.is_dir():  # before its sidecar: a folder's name + .toml may be any file
+        raise InputError("trace", str(path), "a CSV or Parquet file (it is a folder)")
     cols = parse_mapping(columns, "columns")
     unit_map = parse_mapping(units, "units")
     side = {"columns": {}, "units": {}, "meta": {}}
