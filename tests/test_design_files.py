@@ -122,6 +122,16 @@ def test_bad_field_names_field_value_and_expectation(kang, section, key, value, 
     assert "expected" in str(exc.value)
 
 
+def test_an_unknown_section_is_named_not_printed(kang):
+    """A misspelt [geometry] printed its whole table as the value got."""
+    data = design_to_dict(kang)
+    data["geometryx"] = data.pop("geometry")
+    with pytest.raises(DesignError) as exc:
+        design_from_dict(data)
+    assert str(exc.value).startswith("geometryx: got 'a table [geometryx]', expected one of")
+    assert "orifice_gap" not in str(exc.value)
+
+
 def test_missing_field(kang):
     data = design_to_dict(kang)
     del data["geometry"]["bypass_gap"]

@@ -53,6 +53,13 @@ def test_bad_requirements_name_the_field(section, key, value, words):
     assert words in str(exc.value)
 
 
+def test_an_unknown_requirements_section_is_named_not_printed():
+    data = template_dict()
+    data["envelopee"] = data.pop("envelope")
+    with pytest.raises(DesignError, match=r"^envelopee: got 'a table \[envelopee\]', expected"):
+        requirements_from_dict(data)
+
+
 def test_field_geometry_needs_the_magnetic_circuit():
     """A gap in the variables: the design's field must follow the geometry (kind "circuit"), or
     the study is refused naming it (Eq 36 does not change with the gap)."""

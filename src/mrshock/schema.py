@@ -256,7 +256,8 @@ def check_keys(table, section: str, known, notes=NOTE_KEYS) -> None:
     names = sorted({*levels, *notes})
     for key, value in table.items():
         if key not in levels and key not in notes:
-            raise DesignError(_join(section, key), value, f"one of the known keys {names}")
+            shown = f"a table [{_join(section, key)}]" if isinstance(value, Mapping) else value
+            raise DesignError(_join(section, key), shown, f"one of the known keys {names}")
         if levels.get(key):
             check_keys(value, _join(section, key), levels[key], notes)
 

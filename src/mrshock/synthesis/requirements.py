@@ -117,7 +117,8 @@ def _check_keys(data, allowed, where):
     for key in data:
         if key not in allowed:
             path = f"{where}.{key}" if where else key
-            raise DesignError(path, data[key], f"one of {sorted(allowed)}")
+            shown = f"a table [{path}]" if isinstance(data[key], dict) else data[key]
+            raise DesignError(path, shown, f"one of {sorted(allowed)}")
 
 
 def _q(sec, where, key, dim, default=KeyError):
