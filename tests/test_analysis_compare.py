@@ -92,6 +92,21 @@ def test_noiseless_trace_with_true_velocity(kang, exact):
     assert c.max_pressure_drop_error["major"].error < 0
 
 
+def test_compare_resolves_a_design_name_and_names_bad_arguments(kang, exact):
+    """A built-in name for the design (an AttributeError of the str before), a path for the
+    trace or a number for a window: InputErrors naming them (AttributeErrors before)."""
+    v = exact.stroke_velocity
+    by_name = compare("kang2021", exact, velocity=v)
+    assert by_name.errors["compression"]["total"].rms_error == pytest.approx(
+        compare(kang, exact, velocity=v).errors["compression"]["total"].rms_error, abs=0.0
+    )
+    with pytest.raises(InputError, match=r"^trace: got 'a str', expected a Trace"):
+        compare(kang, "drop.csv")
+    with pytest.raises(InputError, match=r"^window: got 5, expected a Window or its text"):
+        compare(kang, exact, velocity=v, windows=[5])
+    assert Window.of("fast:1.5:") == Window.parse("fast:1.5:")
+
+
 def test_first_compression_energy_against_quadrature(kang, exact):
     """Trapezoid in the stroke samples vs adaptive quadrature of F v dt over the analytic
     history, from touchdown to the first stroke peak."""

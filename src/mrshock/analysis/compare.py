@@ -32,6 +32,7 @@ import numpy as np
 from ..errors import InputError
 from ..paper import GRAVITY
 from ..results import Result, quantity
+from ..trace import Trace
 from ..valve import damping_force_eq3, pressure_drop
 from .velocity import estimate_velocity
 
@@ -77,6 +78,16 @@ class Window:
         except ValueError:
             raise InputError("window", text, "numbers (m/s) for v_min and v_max") from None
         return cls(parts[0], lo, hi, parts[3] if len(parts) == 4 else None)
+
+    @classmethod
+    def of(cls, window) -> Window:
+        """``window`` as a Window: itself, or parsed from its text (:meth:`parse`); InputError
+        naming anything else."""
+        if isinstance(window, cls):
+            return window
+        if isinstance(window, str):
+            return cls.parse(window)
+        raise InputError("window", window, 'a Window or its text "name:v_min:v_max[:phase]"')
 
     def mask(self, velocity: np.ndarray, phases: np.ndarray) -> np.ndarray:
         m = (velocity >= self.v_min) & (velocity <= self.v_max)
@@ -328,6 +339,13 @@ def compare(
     """
     from pathlib import Path
 
+    from ..design import as_design
+
+    design = as_design(design)
+    if not isinstance(trace, Trace):
+        raise InputError(
+            "trace", f"a {type(trace).__name__}", "a Trace (mrshock.read_trace reads a file)"
+        )
     v = (
         np.asarray(velocity, dtype=float)
         if velocity is not None
@@ -344,9 +362,7 @@ def compare(
     models = {m: np.asarray(pressure_drop(design, v, i, m)) for m in MODELS}
     meas = np.asarray(trace.pressure_drop, dtype=float)
     phases = phase_labels(v, phase_threshold)
-    wins = tuple(PAPER_WINDOWS) + tuple(
-        Window.parse(w) if isinstance(w, str) else w for w in windows
-    )
+    wins = tuple(PAPER_WINDOWS) + tuple(Window.of(w) for w in windows)
     names = [w.name for w in wins]
     if len(set(names)) != len(names):
         raise InputError("windows", names, "distinct window names")

@@ -840,7 +840,7 @@ def identify_damper(
     names = tuple(dict.fromkeys(names))
     if not names:
         raise InputError("params", params, "at least one parameter")
-    wins = [Window.parse(w) if isinstance(w, str) else w for w in windows]
+    wins = [Window.of(w) for w in windows]
 
     series = []
     for j, tr in enumerate(traces):
@@ -1115,7 +1115,7 @@ def _test_name(trace, j: int = 0) -> str:
 def _window_mask(v, windows) -> np.ndarray:
     from .compare import Window, phase_labels
 
-    wins = [Window.parse(w) if isinstance(w, str) else w for w in windows]
+    wins = [Window.of(w) for w in windows]
     if not wins:
         return np.ones(v.size, dtype=bool)
     phases = phase_labels(v, 0.0)
