@@ -232,6 +232,16 @@ def test_a_folder_for_a_trace_is_named(tmp_path, name):
         read_trace(folder)
 
 
+@pytest.mark.parametrize("offset", ["foo", "50 Pa", float("nan")])
+def test_a_bad_force_offset_is_refused_for_a_drop_trace_too(tmp_path, offset):
+    """A drop test has no force to offset, but a bad force_offset was accepted unsaid there."""
+    t, s, p1, p2 = _signals()
+    path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    with pytest.raises((InputError, UnitError), match="^force_offset: got "):
+        read_trace(path, force_offset=offset)
+    assert read_trace(path, force_offset="52 N").kind == "drop"
+
+
 def test_a_signal_mapped_twice_is_refused(tmp_path):
     """--units stroke=mm,stroke=m read the stroke in m: the later item replaced the earlier."""
     t, s, p1, p2 = _signals()

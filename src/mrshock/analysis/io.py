@@ -539,20 +539,30 @@ def check_cycle_rate(
         )
 
 
-def _force_offset(force: np.ndarray, offset) -> tuple[float, str]:
-    """(offset [N], how) for ``force_offset`` "mean", "none" or a force ("52 N" or a number in N)."""
+def _offset_spec(offset) -> str | float:
+    """``force_offset`` checked: "mean", "none" or a finite force [N] ("52 N" or a number in N);
+    InputError otherwise (whatever the trace's kind: drop tests do not use it)."""
     if offset is None or (isinstance(offset, str) and offset.strip().lower() == "none"):
-        return 0.0, "force offset: none removed"
+        return "none"
     if isinstance(offset, str) and offset.strip().lower() == "mean":
-        value = float(np.mean(force))
-        return value, f"force offset: the mean, {value:.4g} N, removed"
+        return "mean"
     if isinstance(offset, (int, float)) and not isinstance(offset, bool):
         value = float(offset)
     else:
         value = parse_quantity(offset, "force", "force_offset")
     if not np.isfinite(value):
         raise InputError("force_offset", offset, '"mean", "none" or a finite force such as "52 N"')
-    return value, f"force offset: {value:.4g} N (given) removed"
+    return value
+
+
+def _force_offset(force: np.ndarray, spec: str | float) -> tuple[float, str]:
+    """(offset [N], how) for an :func:`_offset_spec`."""
+    if spec == "none":
+        return 0.0, "force offset: none removed"
+    if spec == "mean":
+        value = float(np.mean(force))
+        return value, f"force offset: the mean, {value:.4g} N, removed"
+    return spec, f"force offset: {spec:.4g} N (given) removed"
 
 
 def read_trace(
@@ -616,6 +626,7 @@ def read_trace(
     """
     if isinstance(fill_gaps, bool) or not isinstance(fill_gaps, (int, np.integer)) or fill_gaps < 0:
         raise InputError("fill_gaps", fill_gaps, "a whole number of samples >= 0")
+    offset_spec = _offset_spec(force_offset)
     path = Path(path)
     if path.is_dir():  # before its sidecar: a folder's name + .toml may be any file
         raise InputError("trace", str(path), "a CSV or Parquet file (it is a folder)")
@@ -677,7 +688,7 @@ def read_trace(
     offset = None
     if damper:
         check_cycle_rate(data["time"], data["stroke"], min_cycle_samples)
-        offset, note = _force_offset(data["force"], force_offset)
+        offset, note = _force_offset(data["force"], offset_spec)
         data["force"] = data["force"] - offset
         notes.append(note)
     else:
