@@ -170,12 +170,11 @@ def test_a_bad_trace_among_several_is_named(trace_files, tmp_path, capsys):
     assert err.startswith(f"error: {bad}: column ") and "NaN in rows" in err, err
 
 
-def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
+def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys, tmp_path):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err
-    assert (
-        main(["fit", str(trace_files[0]), "--params", "mu,tau0,mu"]) == 2
-    )  # was fitted as mu,tau0
+    out = ["--out", str(tmp_path / "fitted.toml")]  # main fitted mu,tau0 and wrote it
+    assert main(["fit", str(trace_files[0]), "--params", "mu,tau0,mu", *out]) == 2
     assert "each parameter once (mu is given twice)" in capsys.readouterr().err
     assert main(["analyze", str(trace_files[0]), "--fill-gaps", "-1"]) == 2
     assert "--fill-gaps" in capsys.readouterr().err
