@@ -93,6 +93,16 @@ def test_explore_bad_conditions_exit_2_before_the_sweep(tmp_path, capsys, extra,
     assert not out.exists()
 
 
+@pytest.mark.parametrize(
+    "variations,words",
+    [({"geometry.orifice_gap": []}, "^geometry.orifice_gap: got"), ({}, "^variations: got")],
+)
+def test_a_sweep_of_nothing_is_refused(kang, variations, words):
+    """No values (or no field) gave an empty table, unsaid."""
+    with pytest.raises(InputError, match=words):
+        sweep(kang, variations)
+
+
 def test_a_fractional_coil_count_is_an_invalid_row(kang):
     """2.5 coils: vary_coils took int(2.5) = 2 and the row showed 2.5 beside the 2-coil forces."""
     table = sweep(kang, {"geometry.coil.count": [2.0, 2.5]})

@@ -176,6 +176,11 @@ def sweep(
         if path not in VARIABLE_FIELDS:
             raise InputError("variations", path, f"one of {sorted(VARIABLE_FIELDS)}")
     grids = {p: finite_array(v, p).ravel() for p, v in variations.items()}
+    if not grids:
+        raise InputError("variations", variations, "at least one field to vary")
+    for p, g in grids.items():
+        if g.size == 0:  # no rows at all, unsaid
+            raise InputError(p, [], "at least one value")
     for name, value, sign, meaning in (
         ("velocity", velocity, 1, "a compression velocity > 0 m/s"),
         ("max_velocity", max_velocity, 1, "a compression velocity > 0 m/s"),
