@@ -22,7 +22,7 @@ from mrshock import schema
 from mrshock.cfd.settings import CfdSettings, cfd_settings
 from mrshock.design import design_from_dict, design_to_dict, template
 from mrshock.droptest.rig import load_rig, rig_from_dict, rig_to_dict, save_rig
-from mrshock.errors import BoundsError, DesignError, UnitError
+from mrshock.errors import BoundsError, DesignError, InputError, UnitError
 from mrshock.magnetics.layout import MagneticsSettings, parse_settings, settings_to_dict
 
 KANG = mrshock.designs.kang2021()
@@ -290,6 +290,18 @@ def test_updated_names_changes_that_are_no_mapping(changes):
         KANG.updated(changes)
     with pytest.raises(DesignError, match=r"^changes: got 'a \w+', expected a mapping"):
         RIG.updated(changes)
+
+
+def test_saving_where_no_file_can_be_written_is_named(tmp_path):
+    """save_design / save_rig into a folder or a missing folder: pathlib's OSError before."""
+    from mrshock.design import save_design
+    from mrshock.droptest.rig import save_rig
+
+    for where in (tmp_path, tmp_path / "missing" / "d.toml"):
+        with pytest.raises(InputError, match=rf"^path: got '{where}', expected a file that can"):
+            save_design(KANG, where)
+        with pytest.raises(InputError, match=rf"^path: got '{where}', expected a file that can"):
+            save_rig(RIG, where)
 
 
 def test_updated_takes_mappings_keywords_and_units_alike():

@@ -45,7 +45,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from .bounds import Bound, bound_for, check_hard
-from .errors import DesignError, ModelRangeWarning, MrshockError
+from .errors import DesignError, InputError, ModelRangeWarning, MrshockError
 from .units import SI_UNITS, format_quantity, format_temperature, parse_quantity, parse_temperature
 
 #: Keys every table may hold besides its fields: notes for the file's reader, never read.
@@ -700,7 +700,12 @@ def write_toml(
         text = tomli_w.dumps(dict(data))
     else:
         text = rewrite_toml(data, based_on, origin)
-    path.write_text(text, encoding="utf-8")
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:  # a folder, a missing folder, no permission
+        raise InputError(
+            "path", str(path), f"a file that can be written ({exc.strerror})"
+        ) from None
     return path
 
 
