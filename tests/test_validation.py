@@ -592,3 +592,13 @@ def test_the_studies_take_a_design_name_as_the_model_functions_do(kang):
     assert rows["off_state_force [N]"].iloc[0] == pytest.approx(
         float(mrshock.damping_force(kang, 2.0, 0.0)), rel=1e-12
     )
+
+
+def test_a_load_factor_as_text_and_an_empty_rig_list(kang):
+    """limit_load_factor="3" passed its check as 3.0 and then failed comparing a str (TypeError);
+    simulate_drops over no rigs was pandas' "No objects to concatenate"."""
+    by_text = mrshock.simulate_drop(kang, sink_speed=2.0, duration=0.3, limit_load_factor="3")
+    by_number = mrshock.simulate_drop(kang, sink_speed=2.0, duration=0.3, limit_load_factor=3)
+    assert by_text.summary == by_number.summary
+    with pytest.raises(InputError, match=r"^rig: got \[\], expected at least one rig"):
+        mrshock.simulate_drops(kang, [], sink_speed=[1.0])

@@ -86,6 +86,8 @@ def simulate_drops(
 
     design = as_design(design)
     if isinstance(rig, (list, tuple)):
+        if not rig:
+            raise InputError("rig", [], "at least one rig")
         frames = [
             simulate_drops(
                 design,
@@ -107,7 +109,7 @@ def simulate_drops(
         for j, f in enumerate(frames):
             f.insert(0, "rig", rig[j].name if isinstance(rig[j], Rig) else str(rig[j]))
         return pd.concat(frames, ignore_index=True)
-    check_limit_load_factor(limit_load_factor)
+    limit_load_factor = check_limit_load_factor(limit_load_factor)
     run = prepare(design, rig, losses)
     rig = run.rig
     duration = float(finite_array(duration, "duration"))

@@ -100,10 +100,11 @@ class DropResult(Result):
         return paths
 
 
-def check_limit_load_factor(limit_load_factor):
-    """Refuse a FAR 23 limit load factor that is not a finite number > 0 (InputError)."""
+def check_limit_load_factor(limit_load_factor) -> float | None:
+    """The FAR 23 limit load factor as a float (None stays None); InputError unless a finite
+    number > 0 (numeric text such as "3" is taken as its number, as by the model functions)."""
     if limit_load_factor is None:
-        return
+        return None
     n = finite_array(limit_load_factor, "limit_load_factor")
     if n.size != 1 or not float(n) > 0:
         raise InputError(
@@ -111,6 +112,7 @@ def check_limit_load_factor(limit_load_factor):
             limit_load_factor,
             "one load factor > 0 (FAR 23.725(e): n = n_j W_e / W + L, typically 2 to 5)",
         )
+    return float(n)
 
 
 @dataclass(frozen=True, eq=False)

@@ -150,7 +150,7 @@ def simulate_drop(
                 "one value per simulate_drop call: use simulate_drops for a batch "
                 "(it broadcasts arrays of conditions and returns one summary row per drop)",
             )
-    check_limit_load_factor(limit_load_factor)
+    limit_load_factor = check_limit_load_factor(limit_load_factor)
     run = prepare(design, rig, losses)
     rig, prm, k, tau = run.rig, run.prm, run.k, run.tau
     ctrl = controller_from(controller, current)
