@@ -218,6 +218,12 @@ def test_range_messages_say_what_is_wrong(capsys, text, words):
         assert w in err, err
 
 
+def test_a_velocity_beyond_the_model_names_the_flag(capsys):
+    """The model's limit named its own argument: "stroke_velocity: got '1e+06 m/s'"."""
+    code, _, err = run(capsys, "curve", "kang2021", "--current", "0", "--velocity", "1e6")
+    assert code == 2 and err.startswith("error: --velocity: got '1e+06 m/s', expected"), err
+
+
 def test_messages_name_the_flag_not_the_python_argument(capsys, tmp_path):
     """sweep() names its argument max_velocity; the command line says --max-velocity."""
     args = ["explore", "kang2021", "--vary", "losses.orifice_compression=2,3"]

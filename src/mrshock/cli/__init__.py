@@ -105,12 +105,17 @@ def _command_line(args: list[str]):
     return get_group(one)  # a group even for one command: ``name`` stays the first argument
 
 
+#: Python arguments whose flag is not their name: the model's ``stroke_velocity`` is ``curve``'s
+#: ``--velocity``.
+_FLAGS = {"stroke_velocity": "--velocity", "max_stroke_velocity": "--max-velocity"}
+
+
 def _flag_names(message: str, field: str, argv: list[str]) -> str:
     """Name a Python argument (``sink_speed``) in ``message`` as the flag the user typed."""
     base = re.match(r"[A-Za-z_][A-Za-z0-9_]*", field)
     if base is None or not message.startswith(base.group()):
         return message
-    flag = "--" + base.group().replace("_", "-")
+    flag = _FLAGS.get(base.group(), "--" + base.group().replace("_", "-"))
     if any(a == flag or a.startswith(flag + "=") for a in argv):
         return flag + message[len(base.group()) :]
     return message
