@@ -103,9 +103,79 @@ def test_bad_input_exits_2(trace_files, tmp_path, capsys):
     assert main(["analyze", str(trace_files[0]), "--units", "stroke=parsec/s"]) == 2
 
 
-def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys):
+@pytest.mark.parametrize(
+    "command,option,value",
+    [
+        ("fit", "--bootstrap", "-1"),
+        ("fit", "--savgol-order", "0"),
+        ("analyze", "--savgol-order", "-1"),
+        ("fit", "--savgol-window", "0"),
+        ("analyze", "--savgol-window", "-5 ms"),
+        ("fit", "--valve", "foo"),
+        ("fit", "--valve", "symmetric"),
+        ("analyze", "--valve", "symmetric"),
+        ("fit", "--group", "file"),
+        ("fit", "--gas-pressure", "1 MPa"),
+        ("analyze", "--gas-pressure", "1 MPa"),
+        ("fit", "--gas-pressure", "foo"),
+        ("fit", "--force-offset", "foo"),
+        ("fit", "--equivalent-gaps", "foo"),
+        ("fit", "--no-baselines", None),
+    ],
+)
+def test_every_option_is_checked_before_the_work(
+    trace_files, tmp_path, capsys, command, option, value
+):
+    """Bad values are refused whether or not the traces use the option (a fusion velocity has no
+    Savitzky-Golay window; drop tests have no valve choice, gas force, force offset, grouping,
+    baselines or equivalent valves), and a damper-test option given for drop tests is refused
+    naming it: on main, --valve foo or --gas-pressure 1 MPa fitted drop tests as if not given,
+    and --bootstrap -1 was an unexpected IndexError (exit 1)."""
+    out = tmp_path / ("fitted.toml" if command == "fit" else "an")
+    args = [command, str(trace_files[0]), "--out", str(out), option]
+    code = main(args + ([] if value is None else [value]))
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith(f"error: {option}: got "), err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("command", ["fit", "analyze"])
+def test_a_trace_given_twice_is_refused(trace_files, tmp_path, capsys, command):
+    """The same file twice (here by another path) would count its samples twice in a fit (its
+    intervals narrower than the data allow) and give two results of one name: refused."""
+    again = tmp_path / "again.csv"
+    again.symlink_to(trace_files[0])
+    out = tmp_path / ("fitted.toml" if command == "fit" else "an")
+    code = main([command, str(trace_files[0]), str(again), "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"error: traces: got '{again}', expected each file once"), err
+    assert not out.exists()
+
+
+def test_a_bad_trace_among_several_is_named(trace_files, tmp_path, capsys):
+    """Of several traces, the one at fault is named: a NaN row's message named its column only."""
+    text = trace_files[1].read_text(encoding="utf-8").splitlines()
+    header, rows = text[0], text[1:]
+    k = next(j for j, line in enumerate(rows) if not line.startswith("#"))
+    cells = rows[k + 5].split(",")
+    cells[2] = "nan"
+    rows[k + 5] = ",".join(cells)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("\n".join([header, *rows]) + "\n", encoding="utf-8")
+    code = main(["analyze", str(trace_files[0]), str(bad), "--out", str(tmp_path / "an")])
+    err = capsys.readouterr().err
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith(f"error: {bad}: column ") and "NaN in rows" in err, err
+
+
+def test_empty_params_and_negative_gaps_are_usage_errors(trace_files, capsys, tmp_path):
     assert main(["fit", str(trace_files[0]), "--params", ""]) == 2
     assert "--params" in capsys.readouterr().err
+    out = ["--out", str(tmp_path / "fitted.toml")]  # main fitted mu,tau0 and wrote it
+    assert main(["fit", str(trace_files[0]), "--params", "mu,tau0,mu", *out]) == 2
+    assert "each parameter once (mu is given twice)" in capsys.readouterr().err
     assert main(["analyze", str(trace_files[0]), "--fill-gaps", "-1"]) == 2
     assert "--fill-gaps" in capsys.readouterr().err
 

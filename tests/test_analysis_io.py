@@ -179,6 +179,33 @@ def test_sample_rate_too_low_for_the_event(tmp_path):
         read_trace(path)
 
 
+def test_a_step_in_the_stroke_is_too_short_an_event(tmp_path):
+    """Stroke onset and peak in one sample (a two-row trace): the rate the event needs cannot be
+    told (it was printed as 5e+301 Hz); the message gives the samples only."""
+    frame = pd.DataFrame({"time [s]": [0.0, 4e-4], "s [m]": [0.0, 0.1], "dP [Pa]": [0.0, 1e5]})
+    path = _csv(tmp_path, frame)
+    with pytest.raises(InputError) as exc:
+        read_trace(path)
+    assert str(exc.value).startswith("sample rate: got '2500 Hz (0 samples from stroke onset")
+    assert str(exc.value).endswith("expected at least 50 samples in the compression")
+
+
+@pytest.mark.parametrize("second", ["s [m]", "s [mm]", "stroke [mm]"])
+def test_two_columns_for_one_signal_are_refused(tmp_path, second):
+    """Two columns that both name the stroke (a repeated header, another unit, an alias): the
+    first was used silently; now the user is asked to map one, and a mapping is obeyed."""
+    t, s, p1, p2 = _signals()
+    text = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    lines = text.read_text(encoding="utf-8").splitlines()
+    lines = [f"{lines[0]},{second}"] + [f"{line},0" for line in lines[1:]]
+    text.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with pytest.raises(
+        InputError, match=r"^columns for stroke: got 's \[m\] and .*', expected one"
+    ):
+        read_trace(text)
+    assert read_trace(text, columns="stroke=s [m]").stroke == pytest.approx(s, abs=1e-12)
+
+
 def test_bad_mapping_options(tmp_path):
     t, s, p1, p2 = _signals()
     path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
@@ -190,6 +217,39 @@ def test_bad_mapping_options(tmp_path):
         read_trace(path, units="stroke")
     with pytest.raises(InputError, match="an existing file"):
         read_trace(tmp_path / "nothing.csv")
+
+
+@pytest.mark.parametrize("name", ["run1", "run1.csv"])
+def test_a_folder_for_a_trace_is_named(tmp_path, name):
+    """A folder passed as a trace: its name + .toml was read as its sidecar (here a design file
+    beside it: "sidecar run1.toml: got 'coil'"), or the table reader's Errno 21."""
+    folder = tmp_path / name
+    folder.mkdir()
+    folder.with_suffix(".toml").write_text("[coil]\ncount = 3\n", encoding="utf-8")
+    with pytest.raises(
+        InputError, match=r"^trace: got '.*', expected a CSV or Parquet file \(it is a folder\)"
+    ):
+        read_trace(folder)
+
+
+@pytest.mark.parametrize("offset", ["foo", "50 Pa", float("nan")])
+def test_a_bad_force_offset_is_refused_for_a_drop_trace_too(tmp_path, offset):
+    """A drop test has no force to offset, but a bad force_offset was accepted unsaid there."""
+    t, s, p1, p2 = _signals()
+    path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    with pytest.raises((InputError, UnitError), match="^force_offset: got "):
+        read_trace(path, force_offset=offset)
+    assert read_trace(path, force_offset="52 N").kind == "drop"
+
+
+def test_a_signal_mapped_twice_is_refused(tmp_path):
+    """--units stroke=mm,stroke=m read the stroke in m: the later item replaced the earlier."""
+    t, s, p1, p2 = _signals()
+    path = _csv(tmp_path, pd.DataFrame({"time [s]": t, "s [m]": s, "dP [Pa]": p1 - p2}))
+    with pytest.raises(InputError, match=r"^units: got 'stroke=m', expected each signal once"):
+        read_trace(path, units="stroke=mm,stroke=m")
+    with pytest.raises(InputError, match=r"^columns: got 'time=s', expected each signal once"):
+        read_trace(path, columns="time=time,time=s")
 
 
 def test_stroke_resting_at_top_out_is_not_saturation(tmp_path):

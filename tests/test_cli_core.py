@@ -176,6 +176,30 @@ def test_model_warning_is_one_line_on_stderr(capsys):
     )
 
 
+def test_a_warning_repeated_with_other_values_is_one_line_and_a_count(capsys, monkeypatch):
+    """A fit's refits raised the same model warning with other numbers 15 times: 15 lines on
+    stderr. Now one line per place in the code, and one line counting the rest."""
+    import warnings
+
+    import mrshock.checks
+
+    def noisy(design, *args, **kw):
+        for re_ in (2100, 2200, 2300):
+            text = f"orifice Reynolds number {re_} exceeds 2000"
+            warnings.warn(text, mrshock.ModelRangeWarning, stacklevel=1)
+        warnings.warn("another warning", UserWarning, stacklevel=1)
+        return []
+
+    monkeypatch.setattr(mrshock.checks, "check_design", noisy)
+    code, _, err = run(capsys, "check", "kang2021")
+    assert code == 0
+    assert err.splitlines() == [
+        "warning: orifice Reynolds number 2100 exceeds 2000",
+        "warning: another warning",
+        "warning: 2 more like 'orifice Reynolds number 2100 exceeds 2000', other values",
+    ], err
+
+
 @pytest.mark.parametrize(
     "text,words",
     [
@@ -194,11 +218,36 @@ def test_range_messages_say_what_is_wrong(capsys, text, words):
         assert w in err, err
 
 
+def test_a_velocity_beyond_the_model_names_the_flag(capsys):
+    """The model's limit named its own argument: "stroke_velocity: got '1e+06 m/s'"."""
+    code, _, err = run(capsys, "curve", "kang2021", "--current", "0", "--velocity", "1e6")
+    assert code == 2 and err.startswith("error: --velocity: got '1e+06 m/s', expected"), err
+
+
 def test_messages_name_the_flag_not_the_python_argument(capsys, tmp_path):
     """sweep() names its argument max_velocity; the command line says --max-velocity."""
     args = ["explore", "kang2021", "--vary", "losses.orifice_compression=2,3"]
     code, _, err = run(capsys, *args, "--max-velocity", "0", "--out", str(tmp_path / "o"))
     assert code == 2 and err.startswith("error: --max-velocity: got 0.0"), err
+
+
+@pytest.mark.parametrize(
+    "option,value",
+    [
+        ("--max-velocity", "-1"),
+        ("--max-velocity", "0"),
+        ("--max-velocity", "nan"),
+        ("--max-velocity", "1e9"),
+        ("--max-current", "-1"),
+        ("--max-current", "nan"),
+    ],
+)
+def test_check_refuses_a_bad_duty_as_input(capsys, option, value):
+    """A negative or zero duty was an [error] finding with exit 1 (a failed check of a good
+    design), NaN or 1e9 m/s an error naming the Python argument or the valve's stroke_velocity."""
+    code, out, err = run(capsys, "check", "kang2021", option, value)
+    assert code == 2 and err.count("\n") == 1 and not out, err
+    assert err.startswith(f"error: {option}: got "), err
 
 
 def test_controllable_force_legend_hides_no_paper_marker(kang):

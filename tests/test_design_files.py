@@ -122,6 +122,16 @@ def test_bad_field_names_field_value_and_expectation(kang, section, key, value, 
     assert "expected" in str(exc.value)
 
 
+def test_an_unknown_section_is_named_not_printed(kang):
+    """A misspelt [geometry] printed its whole table as the value got."""
+    data = design_to_dict(kang)
+    data["geometryx"] = data.pop("geometry")
+    with pytest.raises(DesignError) as exc:
+        design_from_dict(data)
+    assert str(exc.value).startswith("geometryx: got 'a table [geometryx]', expected one of")
+    assert "orifice_gap" not in str(exc.value)
+
+
 def test_missing_field(kang):
     data = design_to_dict(kang)
     del data["geometry"]["bypass_gap"]
@@ -143,10 +153,10 @@ def test_fluid_table_and_its_errors(kang):
     with pytest.raises(RangeError, match="0 to 80 kA/m"):
         d.fluid.yield_stress(90e3)
     bad = dict(table, stress=[0.1663, 6.5, 5.0, 30.0])
-    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.y\[2\].*increasing"):
+    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.stress\[2\].*increasing"):
         design_from_dict(dict(data, fluid=dict(data["fluid"], yield_stress=bad)))
     bad = dict(table, field=[0, 20, 20, 80])
-    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.x\[2\]"):
+    with pytest.raises(DesignError, match=r"fluid\.yield_stress\.field\[2\]"):
         design_from_dict(dict(data, fluid=dict(data["fluid"], yield_stress=bad)))
 
 
@@ -164,6 +174,52 @@ def test_field_table(kang):
     assert mrshock.pressure_drop(d, 1.0, 0.75) == pytest.approx(
         mrshock.pressure_drop(kang, 1.0, 0.75), rel=0.01
     )
+
+
+_EQ36 = {"kind": "polynomial", "current_unit": "A", "field_unit": "kA/m"}
+_TABLE = {"kind": "table", "current_unit": "A", "field_unit": "kA/m"}
+
+
+@pytest.mark.parametrize(
+    "table,field,words",
+    [
+        (
+            dict(_EQ36, coefficients=[], current_range=["0 A", "1.5 A"]),
+            "field.coefficients",
+            "non-empty list of numbers",
+        ),
+        (
+            dict(_EQ36, coefficients=[0, 57.29], current_range=["1.5 A", "0 A"]),
+            "field.current_range",
+            "the second above the first",
+        ),
+        (
+            dict(_EQ36, coefficients=[0, 57.29], current_range=["1 A", "1 A"]),
+            "field.current_range",
+            "the second above the first",
+        ),
+        (dict(_TABLE, current=[], field=[]), "field.current", "at least two points"),
+        (dict(_TABLE, current=[0.0], field=[0.0]), "field.current", "at least two points"),
+        (
+            dict(_TABLE, current=[0, 1, 0], field=[0, 40, 60]),
+            "field.current[2]",
+            "current must be strictly increasing",
+        ),
+        (dict(_TABLE, current=[0, 1, 2], field=[0, 60, 50]), "field.field[2]", "increasing"),
+        (
+            {"kind": "table", "field_unit": "kA/m", "current": [0, 1], "field": [0, 40]},
+            "field.current_unit",
+            "this required field",
+        ),
+    ],
+)
+def test_bad_curve_shape_names_the_key_as_written(kang, table, field, words):
+    """A curve table's shape faults name the key the user wrote (current, field, current_range),
+    not the curve's internal x and y: an empty table or polynomial was an IndexError/ValueError,
+    a reversed range an error of evaluating the curve at its own end."""
+    with pytest.raises(DesignError) as exc:
+        design_from_dict(dict(design_to_dict(kang), field=table))
+    assert exc.value.name == field and words in str(exc.value), str(exc.value)
 
 
 def test_non_monotone_polynomial_field_is_refused(kang):
@@ -219,3 +275,63 @@ def test_template_optional_sections_parse_when_uncommented(kang):
     assert parse_settings(d.settings["magnetics"]).coil_outer_diameter == pytest.approx(41.3e-3)
     assert cfd_settings(d).downstream_length == pytest.approx(0.1)
     assert d.geometry == kang.geometry
+
+
+NOT_UTF8 = b"\x00\x01\xff\xfe[geometry]\n\x93orifice_gap = 1\n"
+
+
+@pytest.mark.parametrize("role", ["design", "rig", "requirements", "sidecar"])
+def test_a_binary_input_file_is_refused_naming_it(capsys, tmp_path, role):
+    """A binary (or not UTF-8) file where a TOML file belongs: exit 2, one line naming the file,
+    the offending byte and what was expected; no traceback."""
+    from mrshock.cli import main
+
+    path = tmp_path / "input.toml"
+    path.write_bytes(NOT_UTF8)
+    trace = tmp_path / "input.csv"  # its sidecar is input.toml
+    trace.write_text("time [s],stroke [m],p1 [Pa],p2 [Pa]\n0,0,1,1\n", encoding="utf-8")
+    args = {
+        "design": ["check", path],
+        "rig": ["drop", "kang2021", "--rig", path, "--sink-speed", "2", "--out", tmp_path / "o"],
+        "requirements": ["design", "optimize", path, "--out", tmp_path / "o"],
+        "sidecar": ["analyze", trace, "--out", tmp_path / "o"],
+    }[role]
+    code = main([str(a) for a in args])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert err.count("\n") == 1 and err.startswith("error: ") and "Traceback" not in err, err
+    assert str(path) in err and "not UTF-8 text: byte 0xff at offset 2" in err, err
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("bad", [5, None, 2.5, ["kang2021"]])
+def test_a_design_or_rig_of_the_wrong_type_is_named(kang, bad):
+    """load_design and the rig argument of the drop simulator name what they got (a TypeError of
+    pathlib's before)."""
+    with pytest.raises(DesignError, match=rf"^design: got 'a {type(bad).__name__}', expected"):
+        mrshock.load_design(bad)
+    with pytest.raises(DesignError, match=rf"^rig: got 'a {type(bad).__name__}', expected"):
+        mrshock.simulate_drop(kang, bad, sink_speed=2.0)
+    with pytest.raises(DesignError, match=rf"^rig: got 'a {type(bad).__name__}', expected"):
+        mrshock.load_rig(bad)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda d: mrshock.pressure_drop(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.flow_split(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.compression_forces(d, [1.0, 2.0, 3.0], [0.0, 1.0]),
+        lambda d: mrshock.simulate_drops(d, sink_speed=[1.0, 2.0, 3.0], current=[0.0, 1.0]),
+    ],
+)
+def test_arrays_that_do_not_broadcast_are_named(kang, call):
+    """Velocities and currents (a batch's conditions) of shapes that do not broadcast: an
+    InputError naming both and their shapes (numpy's bare ValueError before)."""
+    with pytest.raises(InputError, match=r"current: got 'shapes \(3,\) and \(2,\)', expected"):
+        call(kang)
+
+
+def test_an_empty_batch_is_named(kang):
+    with pytest.raises(InputError, match=r"^sink_speed: got \[\], expected at least one value"):
+        mrshock.simulate_drops(kang, sink_speed=[])

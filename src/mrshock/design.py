@@ -120,7 +120,7 @@ class Design:
             self.field.check(self)
         else:
             check_curve(self.field, "field", "current", "field")
-            validate_curve(self.field, "field", zero_at_origin=True)
+            validate_curve(self.field, "field", zero_at_origin=True, names=("current", "field"))
         unknown = set(self.settings) - set(SOLVER_SECTIONS)
         if unknown:
             raise DesignError(sorted(unknown)[0], "section", f"one of {list(SOLVER_SECTIONS)}")
@@ -340,16 +340,17 @@ def load_design(source: str | Path) -> Design:
     """
     if isinstance(source, str) and source in BUILTIN_DESIGNS:
         return _builtin(source)
-    path = Path(source)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
+    if not isinstance(source, (str, Path)):
         raise DesignError(
-            "design file",
-            str(path),
-            f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file "
-            f"({exc.strerror})",
-        ) from None
+            "design",
+            f"a {type(source).__name__}",
+            f"a built-in design name {list(BUILTIN_DESIGNS)} or a design file's path",
+        )
+    from .inputs import read_text
+
+    path = Path(source)
+    expected = f"a built-in design name {list(BUILTIN_DESIGNS)} or a readable TOML file"
+    text = read_text(path, "design file", expected, DesignError)
     return _from_toml(text, str(path), path.stem)
 
 

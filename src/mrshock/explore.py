@@ -23,6 +23,7 @@ import numpy as np
 from ._figures import colormap, new_figure, save_figure
 from .bounds import BOUNDS
 from .checks import SEVERITIES, block_up_velocity, check_design
+from .design import as_design
 from .errors import InputError, MrshockError, SolverError
 from .hydraulics import entry_length, reynolds_number
 from .inputs import finite_array
@@ -138,8 +139,9 @@ def sweep(
 
     Parameters
     ----------
-    design : Design
-        The base design; each row changes only the varied fields.
+    design : Design, str or path
+        The base design (or a built-in name or design file); each row changes only the varied
+        fields.
     variations : mapping
         E.g. ``{"geometry.orifice_gap": [1.5e-3, 2e-3, 2.5e-3]}`` (SI).
     velocity : float
@@ -168,10 +170,17 @@ def sweep(
     """
     import pandas as pd
 
+    design = as_design(design)
+
     for path in variations:
         if path not in VARIABLE_FIELDS:
             raise InputError("variations", path, f"one of {sorted(VARIABLE_FIELDS)}")
     grids = {p: finite_array(v, p).ravel() for p, v in variations.items()}
+    if not grids:
+        raise InputError("variations", variations, "at least one field to vary")
+    for p, g in grids.items():
+        if g.size == 0:  # no rows at all, unsaid
+            raise InputError(p, [], "at least one value")
     for name, value, sign, meaning in (
         ("velocity", velocity, 1, "a compression velocity > 0 m/s"),
         ("max_velocity", max_velocity, 1, "a compression velocity > 0 m/s"),
@@ -236,14 +245,14 @@ def _si(path):
 def _variant(design, changes):
     from .magnetics.circuit import vary_coils
 
-    coils = {
-        p: changes.pop(p) for p in ("geometry.coil.count", "geometry.pole_scale") if p in changes
-    }
-    for p in _INTEGER_FIELDS:
+    for p in _INTEGER_FIELDS:  # before the coil count goes to vary_coils (which took 2.5 as 2)
         if p in changes:
             if changes[p] != round(changes[p]):
                 raise InputError(p, changes[p], "a whole number")
             changes[p] = round(changes[p])
+    coils = {
+        p: changes.pop(p) for p in ("geometry.coil.count", "geometry.pole_scale") if p in changes
+    }
     d = design.updated(changes) if changes else design
     return vary_coils(d, **{p.split(".")[-1]: v for p, v in coils.items()}) if coils else d
 

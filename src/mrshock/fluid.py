@@ -297,11 +297,18 @@ class MRFluid:
     def __post_init__(self):
         schema.validate(self)
         check_curve(self.yield_stress_curve, "fluid.yield_stress", "field", "stress")
-        validate_curve(self.yield_stress_curve, "fluid.yield_stress", zero_at_origin=True)
+        validate_curve(
+            self.yield_stress_curve,
+            "fluid.yield_stress",
+            zero_at_origin=True,
+            names=("field", "stress"),
+        )
         if self.viscosity_curve is not None:
             name = "fluid.plastic_viscosity_curve"
             check_curve(self.viscosity_curve, name, "field", "viscosity")
-            validate_curve(self.viscosity_curve, name, zero_at_origin=True)
+            validate_curve(
+                self.viscosity_curve, name, zero_at_origin=True, names=("field", "viscosity")
+            )
         if self.temperature_dependence is not None:
             self._check_temperature(self.temperature, "fluid.temperature")
 
@@ -314,6 +321,22 @@ class MRFluid:
                 f"{temperature - 273.15:g} degC",
                 f"a temperature within the fluid model's range {lo - 273.15:g} to "
                 f"{hi - 273.15:g} degC (not extrapolated)",
+            )
+
+    def _check_model_value(self, t, coefficient, name, value, given, unit) -> None:
+        """A value the temperature model gives at T [K] within the hard limits of ``fluid.name``,
+        else a DesignError naming the model's ``coefficient`` (B = 1e9 K made mu 0 Pa s at
+        60 degC, refused as if the user's plastic_viscosity were at fault)."""
+        from .bounds import bound_for
+
+        b = bound_for(f"fluid.{name}")
+        lo, hi = b.hard
+        if not lo <= value <= hi:
+            raise DesignError(
+                f"{FluidTemperature.TOML_SECTION}.{coefficient}",
+                f"{given:g} {unit}",
+                f"a model that keeps {name} within {b.range_text(lo, hi)}: at "
+                f"{t - 273.15:g} degC it gives {value / b.scale:.3g} {b.unit}",
             )
 
     def at_temperature(self, temperature: float, field: str = "temperature") -> MRFluid:
@@ -340,8 +363,20 @@ class MRFluid:
                 f"{t - 273.15:g} degC (its data hold at {self.temperature - 273.15:g} degC only)",
             )
         self._check_temperature(t, field)
-        factor = math.exp(-model.yield_stress_coefficient * (t - self.temperature))
-        mu = float(andrade_viscosity(t, self.plastic_viscosity, self.temperature, model.activation))
+        with np.errstate(over="ignore"):
+            factor = float(np.exp(-model.yield_stress_coefficient * (t - self.temperature)))
+            mu = float(
+                andrade_viscosity(t, self.plastic_viscosity, self.temperature, model.activation)
+            )
+        self._check_model_value(t, "activation", "plastic_viscosity", mu, model.activation, "K")
+        self._check_model_value(
+            t,
+            "yield_stress_coefficient",
+            "initial_yield_stress",
+            self.initial_yield_stress * factor,
+            model.yield_stress_coefficient,
+            "1/K",
+        )
         return dataclasses.replace(
             self,
             plastic_viscosity=mu,

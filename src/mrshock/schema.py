@@ -45,7 +45,7 @@ from pathlib import Path
 from typing import NamedTuple
 
 from .bounds import Bound, bound_for, check_hard
-from .errors import DesignError, ModelRangeWarning, MrshockError
+from .errors import DesignError, InputError, ModelRangeWarning, MrshockError
 from .units import SI_UNITS, format_quantity, format_temperature, parse_quantity, parse_temperature
 
 #: Keys every table may hold besides its fields: notes for the file's reader, never read.
@@ -256,7 +256,8 @@ def check_keys(table, section: str, known, notes=NOTE_KEYS) -> None:
     names = sorted({*levels, *notes})
     for key, value in table.items():
         if key not in levels and key not in notes:
-            raise DesignError(_join(section, key), value, f"one of the known keys {names}")
+            shown = f"a table [{_join(section, key)}]" if isinstance(value, Mapping) else value
+            raise DesignError(_join(section, key), shown, f"one of the known keys {names}")
         if levels.get(key):
             check_keys(value, _join(section, key), levels[key], notes)
 
@@ -489,7 +490,14 @@ def validate(obj) -> None:
 def merge_changes(changes: Mapping | None, kw: Mapping) -> dict:
     """``changes`` and keyword changes as one mapping of dotted paths (a path given twice is an
     error)."""
-    merged = dict(changes or {})
+    try:
+        merged = dict(changes or {})
+    except (TypeError, ValueError):  # a list of numbers, a string, ...
+        raise DesignError(
+            "changes",
+            f"a {type(changes).__name__}",
+            'a mapping of dotted field paths to values, e.g. {"fluid.plastic_viscosity": 0.29}',
+        ) from None
     for key, value in kw.items():
         if key in merged:
             raise DesignError(key, value, "each field changed once (given twice)")
@@ -672,13 +680,10 @@ def based_on_text(
         return based_on
     if isinstance(based_on, str) and based_on in builtins:
         return SourceText(builtin_text(based_on), f"built-in {based_on}")
-    try:
-        return SourceText(Path(based_on).read_text(encoding="utf-8"), str(based_on))
-    except (OSError, UnicodeDecodeError) as exc:
-        why = getattr(exc, "strerror", None) or str(exc)
-        raise DesignError(
-            "based_on", str(based_on), f"a readable file the record came from ({why})"
-        ) from None
+    from .inputs import read_text
+
+    expected = "a readable file the record came from"
+    return SourceText(read_text(based_on, "based_on", expected, DesignError), str(based_on))
 
 
 def write_toml(
@@ -695,7 +700,12 @@ def write_toml(
         text = tomli_w.dumps(dict(data))
     else:
         text = rewrite_toml(data, based_on, origin)
-    path.write_text(text, encoding="utf-8")
+    try:
+        path.write_text(text, encoding="utf-8")
+    except OSError as exc:  # a folder, a missing folder, no permission
+        raise InputError(
+            "path", str(path), f"a file that can be written ({exc.strerror})"
+        ) from None
     return path
 
 

@@ -142,6 +142,8 @@ def parse_mapping(text: str | Mapping | None, option: str) -> dict[str, str]:
             key, sep, value = part.partition("=")
             if not sep or not key.strip():
                 raise InputError(option, part, 'items "signal=value" separated by commas')
+            if key.strip() in items:  # the later would replace the earlier, unsaid
+                raise InputError(option, part, f"each signal once ({key.strip()} is given already)")
             items[key.strip()] = value.strip()
     for key in items:
         if key not in SIGNALS:
@@ -152,10 +154,10 @@ def parse_mapping(text: str | Mapping | None, option: str) -> dict[str, str]:
 def _read_sidecar(path: Path) -> dict:
     import tomllib
 
+    from ..inputs import read_text
+
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise InputError("sidecar", str(path), f"a readable TOML file ({exc.strerror})") from None
+        data = tomllib.loads(read_text(path, "sidecar", "a readable TOML file"))
     except tomllib.TOMLDecodeError as exc:
         raise InputError("sidecar", str(path), f"valid TOML ({exc})") from None
     unknown = set(data) - {"columns", "units", "meta"}
@@ -217,6 +219,11 @@ def _read_csv(path: Path) -> dict:
         rows = [r for r in csv.reader(lines, skipinitialspace=True) if r and r != [""]]
     if not rows:
         raise ValueError("no header line")
+    if len(rows) == 1:
+        raise ValueError("a header and no data lines")
+    sep = next((c for c in (";", "\t") if len(rows[0]) == 1 and c in rows[0][0]), None)
+    if sep is not None:  # a spreadsheet's export in a locale that separates by ';' or tab
+        raise ValueError(f"one column whose name holds {sep!r}: values separated by commas")
     header, width = [], len(rows[0])
     for name in rows[0]:
         unique, k = name, 0
@@ -246,15 +253,17 @@ def _resolve(df, columns: dict, units: dict):
     """signal -> (file column, unit) from the mapping, the header "name [unit]" and aliases."""
     header = {}
     for col in df:
-        m = _HEADER.match(str(col))
+        # a repeated name is read as "name.1", "name.2": the same signal as its first
+        first = re.sub(r"\.\d+$", "", str(col))
+        m = _HEADER.match(first if first in df else str(col))
         name, unit = (m["name"], m["unit"].strip()) if m else (str(col).strip(), None)
         header[str(col)] = (name, unit)
     by_name = {}
     for col, (name, _unit) in header.items():
         key = name.lower()
         signal = key if key in SIGNALS else ALIASES.get(key)
-        if signal is not None and signal not in by_name:
-            by_name[signal] = col
+        if signal is not None:
+            by_name.setdefault(signal, []).append(col)
     resolved = {}
     for signal in SIGNALS:
         if signal in columns:
@@ -265,7 +274,13 @@ def _resolve(df, columns: dict, units: dict):
                     f"column for {signal}", wanted, f"a column of the file, one of {list(header)}"
                 )
         elif signal in by_name:
-            col = by_name[signal]
+            if len(by_name[signal]) > 1:  # which one is meant is the user's to say
+                raise InputError(
+                    f"columns for {signal}",
+                    " and ".join(by_name[signal]),
+                    f"one column (map one with --columns {signal}=NAME or a sidecar [columns])",
+                )
+            col = by_name[signal][0]
         else:
             continue
         unit = units.get(signal, header[col][1])
@@ -476,11 +491,13 @@ def check_sample_rate(
     if n < min_samples:
         duration = time[peak] - time[onset]
         rate = (time.size - 1) / (time[-1] - time[0])
+        # the rate the event needs, from its duration; an onset in the peak's own sample (two
+        # rows, a step) has none to tell it
+        needed = f", i.e. at least {min_samples / duration:.4g} Hz for this event" if n else ""
         raise InputError(
             "sample rate",
             f"{rate:.4g} Hz ({n} samples from stroke onset, row {onset}, to peak, row {peak})",
-            f"at least {min_samples} samples in the compression, i.e. at least "
-            f"{min_samples / max(duration, 1e-300):.4g} Hz for this event",
+            f"at least {min_samples} samples in the compression{needed}",
         )
 
 
@@ -522,20 +539,30 @@ def check_cycle_rate(
         )
 
 
-def _force_offset(force: np.ndarray, offset) -> tuple[float, str]:
-    """(offset [N], how) for ``force_offset`` "mean", "none" or a force ("52 N" or a number in N)."""
+def _offset_spec(offset) -> str | float:
+    """``force_offset`` checked: "mean", "none" or a finite force [N] ("52 N" or a number in N);
+    InputError otherwise (whatever the trace's kind: drop tests do not use it)."""
     if offset is None or (isinstance(offset, str) and offset.strip().lower() == "none"):
-        return 0.0, "force offset: none removed"
+        return "none"
     if isinstance(offset, str) and offset.strip().lower() == "mean":
-        value = float(np.mean(force))
-        return value, f"force offset: the mean, {value:.4g} N, removed"
+        return "mean"
     if isinstance(offset, (int, float)) and not isinstance(offset, bool):
         value = float(offset)
     else:
         value = parse_quantity(offset, "force", "force_offset")
     if not np.isfinite(value):
         raise InputError("force_offset", offset, '"mean", "none" or a finite force such as "52 N"')
-    return value, f"force offset: {value:.4g} N (given) removed"
+    return value
+
+
+def _force_offset(force: np.ndarray, spec: str | float) -> tuple[float, str]:
+    """(offset [N], how) for an :func:`_offset_spec`."""
+    if spec == "none":
+        return 0.0, "force offset: none removed"
+    if spec == "mean":
+        value = float(np.mean(force))
+        return value, f"force offset: the mean, {value:.4g} N, removed"
+    return spec, f"force offset: {spec:.4g} N (given) removed"
 
 
 def read_trace(
@@ -599,7 +626,10 @@ def read_trace(
     """
     if isinstance(fill_gaps, bool) or not isinstance(fill_gaps, (int, np.integer)) or fill_gaps < 0:
         raise InputError("fill_gaps", fill_gaps, "a whole number of samples >= 0")
+    offset_spec = _offset_spec(force_offset)
     path = Path(path)
+    if path.is_dir():  # before its sidecar: a folder's name + .toml may be any file
+        raise InputError("trace", str(path), "a CSV or Parquet file (it is a folder)")
     cols = parse_mapping(columns, "columns")
     unit_map = parse_mapping(units, "units")
     side = {"columns": {}, "units": {}, "meta": {}}
@@ -658,7 +688,7 @@ def read_trace(
     offset = None
     if damper:
         check_cycle_rate(data["time"], data["stroke"], min_cycle_samples)
-        offset, note = _force_offset(data["force"], force_offset)
+        offset, note = _force_offset(data["force"], offset_spec)
         data["force"] = data["force"] - offset
         notes.append(note)
     else:

@@ -143,7 +143,17 @@ def check(
     values of the file lie outside their hard limits."""
     from ..bounds import every_violation
     from ..checks import check_design
+    from ..errors import InputError
+    from ..inputs import MAX_STROKE_VELOCITY
 
+    if not 0 < max_velocity <= MAX_STROKE_VELOCITY:  # NaN too: bad input, not a finding
+        raise InputError(
+            "--max-velocity",
+            max_velocity,
+            f"a stroke velocity > 0 and at most {MAX_STROKE_VELOCITY:g} m/s",
+        )
+    if max_current is not None and not max_current >= 0:
+        raise InputError("--max-current", max_current, "a current >= 0 A")
     if temperature is not None:
         with every_violation():
             design = _design(design, temperature)
@@ -218,6 +228,7 @@ def explore(
     too; the entry takes up the length the poles give. Figures show each field in the unit given
     in --vary."""
     from .._files import output_folder
+    from ..errors import InputError
     from ..explore import (
         MAX_COMBINATIONS,
         METRICS,
@@ -230,7 +241,12 @@ def explore(
     figures = ("controllable_force", "dynamic_range", "off_state_force")
     out = output_folder(out, "--out", force, names=["sweep.csv", *(f"{m}.png" for m in figures)])
     d = _design(design)
-    variations = dict(parse_variation(v) for v in vary)
+    variations = {}
+    for text in vary:
+        path, values = parse_variation(text)
+        if path in variations:  # the later would replace the earlier, unsaid
+            raise InputError("--vary", text, f"each field once ({path} is varied already)")
+        variations[path] = values
     units = dict(variation_unit(v) for v in vary)
     table = sweep(
         d,

@@ -540,6 +540,12 @@ def load_rig(spec: str | Path = "kang2021") -> Rig:
     """
     if isinstance(spec, Rig):
         return spec
+    if not isinstance(spec, (str, Path)):
+        raise DesignError(
+            "rig",
+            f"a {type(spec).__name__}",
+            f"a Rig, a built-in rig name {list(BUILTIN_RIGS)} or a rig file's path",
+        )
     if str(spec) in BUILTIN_RIGS:
         return _builtin_rig(str(spec))
     return _rig_from_text(*_read_rig_file(spec), spec)
@@ -566,11 +572,9 @@ def _read_rig_file(spec) -> tuple[str, str]:
             str(spec),
             f"a built-in rig name {list(BUILTIN_RIGS)} or an existing .toml file",
         )
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise DesignError("rig file", str(path), f"a readable file ({exc.strerror})") from None
-    return text, path.stem
+    from ..inputs import read_text
+
+    return read_text(path, "rig file", "a readable TOML file", DesignError), path.stem
 
 
 def _rig_from_text(text: str, origin: str, spec) -> Rig:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import DesignError, InputError
+from ..inputs import read_text
 from ..units import parse_quantity, parse_temperature
 
 #: Design variables: path -> (dimension, field-relevant, whole number). A field-relevant variable
@@ -116,7 +117,8 @@ def _check_keys(data, allowed, where):
     for key in data:
         if key not in allowed:
             path = f"{where}.{key}" if where else key
-            raise DesignError(path, data[key], f"one of {sorted(allowed)}")
+            shown = f"a table [{path}]" if isinstance(data[key], dict) else data[key]
+            raise DesignError(path, shown, f"one of {sorted(allowed)}")
 
 
 def _q(sec, where, key, dim, default=KeyError):
@@ -239,6 +241,12 @@ def requirements_from_dict(data, origin="requirements") -> Requirements:
         temperatures = ()
     elif isinstance(temps, list) and len(temps) == 2:
         temperatures = tuple(parse_temperature(t, "temperature.operating_range") for t in temps)
+        if temperatures[1] < temperatures[0]:
+            raise DesignError(
+                "temperature.operating_range",
+                temps,
+                "two temperatures, the second not below the first",
+            )
     else:
         raise DesignError(
             "temperature.operating_range", temps, 'two temperatures, e.g. ["-20 degC", "50 degC"]'
@@ -328,7 +336,7 @@ def load_requirements(path) -> Requirements:
     if not p.is_file():
         raise InputError("requirements", str(p), "an existing requirements TOML file")
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_text(p, "requirements", "a readable TOML file", DesignError))
     except tomllib.TOMLDecodeError as exc:
         raise DesignError("requirements", str(p), f"valid TOML ({exc})") from None
     return requirements_from_dict(data, str(p))
