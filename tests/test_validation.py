@@ -602,3 +602,22 @@ def test_a_load_factor_as_text_and_an_empty_rig_list(kang):
     assert by_text.summary == by_number.summary
     with pytest.raises(InputError, match=r"^rig: got \[\], expected at least one rig"):
         mrshock.simulate_drops(kang, [], sink_speed=[1.0])
+
+
+def test_a_drop_names_a_yield_curve_short_of_the_current_range(kang):
+    """The simulator tabulates tau_y over the whole current range: a fluid table to 40 kA/m
+    (63.7 kA/m at 1.5 A) refused even a 0.5 A drop naming "field at the poles: got '40.0429
+    kA/m'", a field between two table points; now the curve, its range and the field needed."""
+    data = design_to_dict(kang)
+    data["fluid"]["yield_stress"] = {
+        "kind": "table",
+        "field_unit": "kA/m",
+        "stress_unit": "Pa",
+        "field": [0, 20, 40],
+        "stress": [166.3, 6500, 14000],
+    }
+    d = design_from_dict(data)
+    with pytest.raises(mrshock.errors.RangeError) as exc:
+        mrshock.simulate_drop(d, sink_speed=2.0, current=0.5, duration=0.3)
+    assert str(exc.value).startswith("fluid.yield_stress: got 'a curve over 0 to 40 kA/m'")
+    assert "up to 63.75 kA/m at 1.5 A" in str(exc.value)

@@ -28,9 +28,26 @@ CURRENT_TABLE_POINTS = 1025
 
 
 def tau_table(design):
+    """(tau_y over the design's whole current range, its first current, its step): the kernel
+    interpolates in it whatever the drop's current. A yield-stress curve that does not cover the
+    field of that range is a RangeError naming it, the current and the field (it named a field
+    between two table points, e.g. 40.04 kA/m, in a 0.5 A drop)."""
     lo, hi = design.current_range
     grid = np.linspace(lo, hi, CURRENT_TABLE_POINTS)
-    return np.ascontiguousarray(design.yield_stress_at_current(grid), dtype=float), lo, grid[1] - lo
+    try:
+        tau = design.yield_stress_at_current(grid)
+    except RangeError:
+        curve = design.fluid.yield_stress_curve
+        top = float(design.field_strength(hi))
+        shown = " to ".join(f"{x / curve.x_scale:g}" for x in curve.x_range)
+        raise RangeError(
+            "fluid.yield_stress",
+            f"a curve over {shown} {curve.x_unit}",
+            f"a curve over the field of the design's whole current range {lo:g}-{hi:g} A, up to "
+            f"{top / curve.x_scale:.4g} {curve.x_unit} at {hi:g} A (the drop simulator tabulates "
+            "tau_y over it; not extrapolated)",
+        ) from None
+    return np.ascontiguousarray(tau, dtype=float), lo, grid[1] - lo
 
 
 def check_current(design, controller):
