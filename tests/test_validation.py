@@ -621,3 +621,17 @@ def test_a_drop_names_a_yield_curve_short_of_the_current_range(kang):
         mrshock.simulate_drop(d, sink_speed=2.0, current=0.5, duration=0.3)
     assert str(exc.value).startswith("fluid.yield_stress: got 'a curve over 0 to 40 kA/m'")
     assert "up to 63.75 kA/m at 1.5 A" in str(exc.value)
+
+
+def test_the_solvers_name_a_design_given_by_name(kang):
+    """coil_rating and the magnetic circuit (below mrshock.design, no resolver) name a str given
+    for the design; run_loss_cases resolves it. Each was an AttributeError of the str."""
+    import mrshock.cfd
+    from mrshock.magnetics import circuit
+
+    for call in (lambda d: mrshock.coil_rating(d, 1.0), lambda d: circuit(d, [1.0])):
+        with pytest.raises(DesignError, match=r"^design: got 'a str', expected a Design"):
+            call("kang2021")
+    (by_name,) = mrshock.cfd.run_loss_cases("kang2021", [("compression", 2.5)], "handbook")
+    (by_design,) = mrshock.cfd.run_loss_cases(kang, [("compression", 2.5)], "handbook")
+    assert by_name.design_changes() == by_design.design_changes()

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .inputs import finite_array
+from .inputs import design_object, finite_array
 from .results import Result, derived, quantity
 
 #: Temperature coefficient of resistance of annealed copper at 20 degC [1/K] (IEC 60028:1925,
@@ -282,6 +282,7 @@ def coil_rating(design, current=None, ambient_temperature=None) -> CoilRating:
     -------
     CoilRating
     """
+    design_object(design, "geometry")  # below mrshock.design: no resolver here
     coil = design.geometry.coil
     i = np.atleast_1d(
         finite_array(design.current_range[1] if current is None else current, "current")

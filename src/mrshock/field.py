@@ -16,6 +16,7 @@ import numpy as np
 from ._builtin import kang2021_coefficients
 from .curves import _check_in_range
 from .errors import DesignError
+from .inputs import design_object
 
 #: Eq 36 coefficients, ascending powers of I in A, result in kA/m: (0, 57.29, -0.776, -6.057),
 #: read from the built-in design (kang2021.toml is the one source; its current range 0-1.5 A is the
@@ -138,10 +139,5 @@ def field_strength(design, current):
     ndarray
         H [A/m], the shape of ``current``.
     """
-    if not hasattr(design, "field_strength"):  # below mrshock.design: no resolver here
-        raise DesignError(
-            "design",
-            f"a {type(design).__name__}",
-            "a Design (mrshock.load_design reads a built-in name or a design file)",
-        )
+    design_object(design, "field_strength")  # below mrshock.design: no resolver here
     return design.field_strength(current)

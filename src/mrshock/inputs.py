@@ -12,6 +12,21 @@ from .errors import InputError
 LOSS_MODELS = ("total", "major")
 
 
+def design_object(design, attribute: str):
+    """``design`` itself if it is a Design (it has ``attribute``): for the functions below
+    :mod:`mrshock.design`, which cannot resolve a built-in name or a file; else a DesignError
+    naming what it got (a str's AttributeError before)."""
+    if not hasattr(design, attribute):
+        from .errors import DesignError
+
+        raise DesignError(
+            "design",
+            f"a {type(design).__name__}",
+            "a Design (mrshock.load_design reads a built-in name or a design file)",
+        )
+    return design
+
+
 def read_text(path: str | Path, name: str, expected: str, error: type = InputError) -> str:
     """The text of a user's input file (a design, rig, requirements or sidecar TOML), read as UTF-8.
 

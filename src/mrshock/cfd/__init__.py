@@ -67,8 +67,10 @@ def run_loss_cases(
     for ``design.updated``, and ``to_record()``, the JSON record with the units in the keys
     (``mrshock losses`` writes it).
     """
+    from ..design import as_design
     from ..errors import InputError
 
+    design = as_design(design)
     cases = list(cases)
     if method == "handbook":
         from ..losses.handbook import handbook_loss_coefficients

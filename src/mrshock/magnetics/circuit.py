@@ -81,6 +81,7 @@ import numpy as np
 
 from .._jit import jitable
 from ..errors import DesignError, InputError, SolverError
+from ..inputs import design_object
 from ..results import Result
 from .layout import MagneticsSettings, parse_settings, valve_layout
 from .materials import MAGNETIC_MATERIALS, MU0, BHCurve, mr_fluid
@@ -583,6 +584,7 @@ def circuit(design, currents, settings: MagneticsSettings | None = None) -> Circ
         per part the current from which it is above the steel's knee (found on a grid of 65
         currents up to the largest one, linear between).
     """
+    design_object(design, "geometry")  # below mrshock.design: no resolver here
     i = np.atleast_1d(_check(currents))
     if i.ndim != 1 or np.any(i < 0):
         raise InputError("currents", currents, "a list of currents >= 0 A")
