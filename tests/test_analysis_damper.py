@@ -478,3 +478,13 @@ def test_fit_by_current_gives_the_design_its_viscosity_curve(kang, tmp_path):
         assert back.viscosity_at_current(g.current) == pytest.approx(g.values["mu"], rel=1e-12)
     one = identify_damper(kang, traces[1:], ("mu", "tau_y"), bootstrap=0, baselines=False)
     assert fitted_viscosity_design(one)[0] is None
+
+
+def test_damper_functions_take_a_design_name(kang):
+    """model_force and equivalent_valve (as identify_damper and compare_damper) resolve a built-in
+    name like the model functions (an AttributeError of the str before)."""
+    v = np.linspace(-1.0, 1.0, 9)
+    np.testing.assert_array_equal(model_force("kang2021", v, 0.5), model_force(kang, v, 0.5))
+    assert equivalent_valve("kang2021", 0.3, 200.0, [1e-3]) == equivalent_valve(
+        kang, 0.3, 200.0, [1e-3]
+    )

@@ -69,6 +69,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._jit import compile_kernel, jitable
+from ..design import as_design
 from ..errors import InputError
 from ..hydraulics import flow_rate_eq5, herschel_bulkley_viscosity, valve_coefficients
 from ..results import Result, quantity
@@ -171,6 +172,7 @@ def model_force(
     """Damper force [N] of the model: Eq 3 of the valve's pressure drop, plus Eq 4 at
     ``gas_pressure`` [Pa] when given (an accumulator's constant gas force on the piston's outer
     diameter D_2). ``yield_stress`` and ``flow_index`` need ``valve="symmetric"``."""
+    design = as_design(design)
     valve = _valve(valve)
     if valve == "symmetric":
         dp = symmetric_pressure_drop(
@@ -803,6 +805,7 @@ def identify_damper(
     -------
     DamperIdentification
     """
+    design = as_design(design)
     from ..identification import (
         PARAMETERS,
         _intervals,
@@ -1069,6 +1072,7 @@ def equivalent_valve(design, plastic_viscosity, yield_stress, gaps, fluid=None) 
     list of dict
         gap [m], piston_area [m^2], piston_diameter [m], active_length [m], pole_length_sum [m].
     """
+    design = as_design(design)
     g = design.geometry
     mu_f, tau_f = fluid or (design.fluid.plastic_viscosity, design.fluid.initial_yield_stress)
     for name, value in (("plastic_viscosity", plastic_viscosity), ("fluid viscosity", mu_f)):
@@ -1144,6 +1148,7 @@ def compare_damper(
     cycles), the force offset removed on reading [N] and the reading notes; and, under the key
     ``"series"`` (not JSON), the arrays for :func:`plot_damper`.
     """
+    design = as_design(design)
     from .io import motion_period
     from .velocity import estimate_velocity
 
