@@ -5,6 +5,7 @@ designs and every broadcast layout; and the small-call shortcuts give the same n
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -369,3 +370,29 @@ def test_kernel_cache_folder_does_not_depend_on_what_was_imported_before():
         "assert _jit._cache_dir(valve.valve_points) == a, a\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@SETTINGS
+@given(designs(), LOSSES, st.integers(0, 2**31), st.sampled_from([(), (3, 1)]))
+def test_compression_only_numpy_path_is_valve_points_numbers_to_the_bit(d, losses, seed, i_shape):
+    """Issue 14: where every speed is positive (a fit to compression windows), the numpy path runs
+    valve_point_compression, valve_point's compression case alone: the same bits, as valve_point
+    on the same arrays gives, for positive speeds from 1e-12 to 30 m/s at one current or a column
+    of currents; the public function returns them (a fresh array, not aliasing the input)."""
+    rng = np.random.default_rng(seed)
+    v = np.concatenate([[1e-12, 1e-6, 30.0], np.exp(rng.uniform(-12.0, 3.0, 200))])
+    currents = np.array([0.0, 0.3, 1.5]).reshape(i_shape) if i_shape else 0.3
+    tau = d.yield_stress_at_current(currents)
+    k = valve_constants(d, losses)
+    both = valve_point(v, tau, k)
+    alone = valve.valve_point_compression(v, tau, k)
+    for a, b in zip(alone, both):
+        assert np.array_equal(np.broadcast_to(a, np.shape(b)), b)
+    with mock.patch.object(valve, "_use_kernel", lambda points, *_: False):  # the numpy path
+        got = mrshock.pressure_drop(d, v, currents, losses)
+        force = mrshock.damping_force(d, v, currents, losses)
+        split = mrshock.flow_split(d, v, currents, losses)
+    assert np.array_equal(split.orifice, both[1])
+    assert np.array_equal(split.bypass, flow_rate_eq5(k.D1, v) - both[1])
+    assert np.array_equal(got, both[0]) and not np.may_share_memory(got, v)
+    assert np.array_equal(force, valve.damping_force_eq3(k.D1, both[0]))

@@ -730,6 +730,25 @@ def valve_point(stroke_velocity, yield_stress, k):
     )
 
 
+def valve_point_compression(stroke_velocity, yield_stress, k):
+    """:func:`valve_point` where every stroke velocity is positive (compression, Eq 14, 15, 31;
+    Eq 33 with C2 = 0): (P1 - P2 [Pa], Q_o = Q [m^3/s]), the same numbers, without its rebound
+    case. For the numpy path, whose arrays would otherwise carry both cases at every point: a
+    fit to compression windows (the paper's, and ``mrshock fit``'s default) evaluates only these.
+
+    ``stroke_velocity`` [m/s] > 0 everywhere (the caller checks); ``yield_stress`` tau_y [Pa];
+    ``k`` a :class:`~mrshock.hydraulics.ValveConstants`. Each number takes valve_point's
+    operations on the compression branch, so the values are equal bit for bit (tested).
+    """
+    q = flow_rate_eq5(k.D1, stroke_velocity)
+    numerator, denominator = yang_c_fraction(k.mu, q, k.D_o, k.t_o, yield_stress)
+    c = 2.07 + numerator / denominator  # Eq 14
+    dp = compression_pressure_drop_eq15(
+        k.C1, k.C2, q, c, yield_stress, k.tau0, k.t_o, k.sum_Lp, k.L
+    )
+    return dp, q
+
+
 @jitable
 def herschel_bulkley_path_drop(
     major, minor, flow, yield_drop, viscosity, mean_diameter, gap, flow_index
@@ -1362,13 +1381,17 @@ def _evaluate(design, stroke_velocity, current, losses, output, out=None):
             if hook is None
             else ValveConstants(*np.moveaxis(valve.constants_rows(losses, i), -1, 0))
         )
-        dp, qo = valve_point(v, tau, kc)
+        compression = size > 0 and float(v.min()) > 0.0
+        dp, qo = (valve_point_compression if compression else valve_point)(v, tau, kc)
         value = qo if flow else dp if output == PRESSURE else damping_force_eq3(k.D1, dp)
-        result, bypass = _outputs(out, shape, flow, (v, tau))
-        np.copyto(result, np.broadcast_to(value, shape))
+        if out is None and not flow and np.shape(value) == shape:
+            result, bypass = value, None  # a new array of the call's shape already
+        else:
+            result, bypass = _outputs(out, shape, flow, (v, tau))
+            np.copyto(result, np.broadcast_to(value, shape))
         if bypass is not None:
             np.copyto(bypass, flow_rate_eq5(k.D1, v) - result)
-        speed = float(np.max(np.abs(v))) if size else 0.0
+        speed = (float(v.max()) if compression else float(np.max(np.abs(v)))) if size else 0.0
     if speed > MAX_STROKE_VELOCITY:
         stroke_velocity_array(v)  # raises the InputError
     if size:
