@@ -301,6 +301,64 @@ def test_updated_takes_mappings_keywords_and_units_alike():
         KANG.updated({"geometry.coil.turn": 3})
 
 
+FIT_PATHS = (
+    "fluid.plastic_viscosity",
+    "fluid.initial_yield_stress",
+    "losses.orifice_compression",
+    "losses.bypass_rebound",
+)
+#: fit-like values, and ones a record refuses (negative, zero, beyond the hard bounds, NaN)
+FIT_VALUES = st.one_of(
+    st.floats(1e-4, 1e5),
+    st.sampled_from([-1.0, 0.0, 1e9, float("nan"), float("inf")]),
+)
+
+
+def _outcome(update, values):
+    """The record made, or the error's type and text, and the warnings' texts."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            got = update(values)
+        except DesignError as exc:
+            got = (type(exc), str(exc))
+    return got, [str(w.message) for w in caught]
+
+
+@FEW
+@given(st.lists(st.tuples(FIT_VALUES, FIT_VALUES, FIT_VALUES, FIT_VALUES), min_size=1, max_size=4))
+def test_updater_gives_what_updated_gives_call_after_call(rows):
+    """Design.updater (a fit's model, one design per step): each call's design, error or warning
+    is the one Design.updated gives for the same changes, the first call or a later one."""
+    update = KANG.updater(FIT_PATHS)
+    for values in rows:
+        fast = _outcome(update, list(values))
+        slow = _outcome(lambda v: KANG.updated(dict(zip(FIT_PATHS, v))), list(values))
+        assert fast == slow
+
+
+def test_updater_judges_paths_and_text_as_updated_does():
+    field = KANG.field
+    update = KANG.updater(["fluid.plastic_viscosity", "field"])
+    assert update([0.3, field]) == KANG.updated({"fluid.plastic_viscosity": 0.3, "field": field})
+    assert update(["0.31 Pa*s", field]).fluid.plastic_viscosity == pytest.approx(0.31)
+    with pytest.raises(DesignError, match="not optional"):
+        update([None, field])
+    with pytest.raises(DesignError, match=r"^fluid\.plastic_viscosit: .*one of \["):
+        KANG.updater(["fluid.plastic_viscosit"])([0.3])
+    hot = KANG.updater(["fluid.temperature"])  # updated turns it into other changes
+    assert hot([333.15]) == KANG.at_temperature(333.15)
+    data = design_to_dict(KANG)
+    data["losses"] = {"kind": "handbook"}
+    handbook = design_from_dict(data)  # a number for a coefficient turns the kind into numbers
+    for _ in range(2):
+        got = handbook.updater(["fluid.plastic_viscosity", "losses.orifice_compression"])
+        assert got([0.3, 3.0]) == handbook.updated(
+            {"fluid.plastic_viscosity": 0.3, "losses.orifice_compression": 3.0}
+        )
+        assert got([0.3, 3.0]).losses.kind == "numbers"
+
+
 @pytest.mark.parametrize(
     ("obj", "path", "field"),
     [

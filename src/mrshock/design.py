@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import ClassVar
@@ -187,6 +187,16 @@ class Design:
         if temperature is not dataclasses.MISSING:
             result = result.at_temperature(temperature, "fluid.temperature")
         return result
+
+    def updater(self, paths) -> Callable:
+        """``update(values)``: the same design as ``self.updated(dict(zip(paths, values)))``,
+        faster for the same fields changed many times (:func:`mrshock.schema.updater`; a fit's
+        model, one design per parameter step). Handbook losses and ``fluid.temperature``, which
+        :meth:`updated` turns into other changes, go through :meth:`updated` at every call."""
+        paths = tuple(paths)
+        if self.losses.kind != "numbers" or "fluid.temperature" in paths:
+            return lambda values: self.updated(dict(zip(paths, values)))
+        return schema.updater(self, paths)
 
     def values(self):
         """(file path, SI value) of every number of the design's file, as :data:`BOUNDS

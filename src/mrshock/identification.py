@@ -534,9 +534,11 @@ def pressure_model(design, names, velocity, current, losses: str = "total"):
     if 0 < levels.size <= CURRENT_LEVELS:
         parts = [np.flatnonzero(current == i) for i in levels]
         parts = [(float(i), idx, velocity[idx]) for i, idx in zip(levels, parts)]
+    # the design at x: apply_parameters', by an updater made once for these fields
+    update = design.updater([PARAMETERS[p][0] for p in names])
 
     def model(x):
-        d = apply_parameters(design, dict(zip(names, x)))
+        d = update(list(parameter_changes(design, dict(zip(names, x))).values()))
         if parts is None:
             return np.asarray(pressure_drop(d, velocity, current, losses))
         if len(parts) == 1:

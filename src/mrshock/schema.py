@@ -526,6 +526,48 @@ def updated(obj, changes: Mapping[str, object] | None = None, /, **kw):
     return _replace(obj, tree)
 
 
+def updater(obj, paths) -> Callable:
+    """``update(values)``, the same record as ``updated(obj, dict(zip(paths, values)))``, made
+    faster for a caller that changes the same fields many times (a fit's model builds a design
+    per parameter step: 44 -> 21 us, the generic path's tree and field lookups done once).
+
+    The first call, and any call with a value that is None, text (a unit to convert) or a list,
+    runs :func:`updated` itself, which judges the paths (an unknown one raises its DesignError)
+    and such values. Once the paths passed, a call with plain values (numbers in SI, a curve)
+    makes each nested record by ``dataclasses.replace`` as :func:`updated` does, so every
+    record's own checks (``__post_init__``: limits, bounds, warnings) run on it alike.
+    """
+    paths = tuple(paths)
+    tree: dict = {}
+    for j, path in enumerate(paths):
+        *parents, leaf = path.split(".")
+        node = tree
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = j
+    checked = [False]
+
+    def build(record, node, values):
+        return dataclasses.replace(
+            record,
+            **{
+                name: build(getattr(record, name), sub, values)
+                if isinstance(sub, dict)
+                else values[sub]
+                for name, sub in node.items()
+            },
+        )
+
+    def update(values):
+        if checked[0] and not any(v is None or isinstance(v, (str, list, tuple)) for v in values):
+            return build(obj, tree, values)
+        result = updated(obj, dict(zip(paths, values)))
+        checked[0] = True
+        return result
+
+    return update
+
+
 def _replace(obj, tree: Mapping):
     names = [f.name for f in dataclasses.fields(obj)]
     values, texts = {}, {}
@@ -714,6 +756,7 @@ __all__ = [
     "same_value",
     "spec",
     "updated",
+    "updater",
     "validate",
     "write",
     "write_toml",
