@@ -328,6 +328,47 @@ def test_warm_refit_finds_the_cold_refits_minimum(kang, truth_design):
     assert count[0] == cold_evaluations - 4  # the start's residuals and 3 Jacobian columns
 
 
+def test_warm_refit_is_least_squares_minimum_to_the_bit_with_fewer_evaluations(
+    kang, truth_design, monkeypatch
+):
+    """Issue 14: a refit that skips the Jacobian at the point where least_squares stops returns
+    the x that least_squares returns computing it, bit for bit, on 12 random resamples, with
+    fewer model evaluations; and where the guess is wrong (forced here: every Jacobian guessed
+    unneeded), the solver runs again and the x is still the same."""
+    from scipy.optimize import least_squares
+
+    from mrshock import identification
+    from mrshock.identification import forward_difference, warm_problem, warm_refit
+
+    fun, lo, hi = _small_problem(kang, truth_design)
+    x0 = np.array([0.29, 225.0, 2.6])
+    r0 = fun(x0)
+    j0 = forward_difference(fun, x0, r0, lo, hi)
+    options = {"bounds": (lo, hi), "x_scale": np.abs(x0), "max_nfev": 50}
+    rng = np.random.default_rng(5)
+    counts = {"plain": 0, "warm": 0}
+    for _ in range(12):
+        sub = np.sort(rng.choice(r0.size, r0.size, replace=True))
+
+        def part(x, key, sub=sub):
+            counts[key] += 1
+            return fun(x)[sub]
+
+        res, jac = warm_problem(lambda x: part(x, "plain"), x0, r0[sub], j0[sub], lo, hi)
+        plain = least_squares(res, x0, jac=jac, method="trf", **options).x
+        warm = warm_refit(lambda x: part(x, "warm"), x0, r0[sub], j0[sub], lo, hi, **options)
+        assert np.array_equal(warm, plain)
+    assert counts["warm"] <= counts["plain"] - 2 * 12  # the stop's Jacobian, 3 columns, mostly
+    guessing = warm_problem
+
+    def always_guess(*args, stop=None):
+        return guessing(*args, stop=None if stop is None else (np.inf, np.inf))
+
+    monkeypatch.setattr(identification, "warm_problem", always_guess)
+    again = warm_refit(lambda x: part(x, "warm"), x0, r0[sub], j0[sub], lo, hi, **options)
+    assert np.array_equal(again, plain)
+
+
 def test_block_bootstrap_refits_each_multiset_once():
     """Draws of the same blocks in any order are one least-squares problem: refitted once, and
     the intervals are those of refitting every draw."""

@@ -435,8 +435,8 @@ def identify(
         # (its values are per point, so the repeated rows are the same numbers)
         rows, back = np.unique(sel, return_inverse=True)
         f, m = pressure_model(design, names, v[rows], cur[rows], losses), meas[sel]
-        fun, jac = warm_problem(lambda x: f(x)[back] - m, x_fit, r_fit[sel], j_fit[sel], lo, hi)
-        return least_squares(fun, x_fit, jac=jac, max_nfev=50, method="trf", **options).x
+        fun = lambda x: f(x)[back] - m  # noqa: E731
+        return warm_refit(fun, x_fit, r_fit[sel], j_fit[sel], lo, hi, max_nfev=50, **options)
 
     boot = block_bootstrap(
         refit,
@@ -488,15 +488,24 @@ def forward_difference(fun, x, f0, lo, hi) -> np.ndarray:
     return jac
 
 
-def warm_problem(fun, x0, f0, j0, lo, hi):
+def warm_problem(fun, x0, f0, j0, lo, hi, stop=None):
     """``(fun, jac)`` for least_squares of a problem whose residuals ``f0`` and Jacobian ``j0`` at
     its start ``x0`` are known (a bootstrap refit started at the fit: rows of the fit's): at x0
     they are returned, elsewhere computed (:func:`forward_difference`, from the residuals of the
     last evaluation at that point). Saves the start's evaluation and Jacobian, 4 of the 13 model
-    evaluations of a typical 3-parameter refit; the minimum found is the same."""
+    evaluations of a typical 3-parameter refit; the minimum found is the same.
+
+    ``stop = (ftol, xtol)``: the Jacobian at an accepted point whose step passes least_squares'
+    termination test with these tolerances (as far as it is known here, see :func:`warm_refit`)
+    is not computed, the previous one is returned instead, and a further residual evaluation
+    raises :class:`SteppedOnError` (the guess was wrong: least_squares went on from it)."""
     last = [x0, f0]
+    # the last accepted point (where the last Jacobian was asked for), its cost and Jacobian
+    accepted = {"x": x0, "cost": 0.5 * float(np.dot(f0, f0)), "jac": j0, "guessed": False}
 
     def residuals(x):
+        if accepted["guessed"]:
+            raise SteppedOnError
         if np.array_equal(x, x0):
             return f0.copy()
         r = fun(x)
@@ -507,9 +516,53 @@ def warm_problem(fun, x0, f0, j0, lo, hi):
         if np.array_equal(x, x0):
             return j0.copy()
         r = last[1] if np.array_equal(x, last[0]) else residuals(x)
-        return forward_difference(fun, x, r, lo, hi)
+        cost = 0.5 * float(np.dot(r, r))
+        if stop is not None:
+            ftol, xtol = stop
+            x_prev, f_prev = accepted["x"], accepted["cost"]
+            dx = float(np.linalg.norm(x - x_prev))
+            if f_prev - cost < ftol * f_prev or dx < xtol * (xtol + float(np.linalg.norm(x_prev))):
+                accepted["guessed"] = True
+                return accepted["jac"].copy()
+        jac = forward_difference(fun, x, r, lo, hi)
+        accepted.update(x=x.copy(), cost=cost, jac=jac)
+        return jac
 
+    jacobian.guessed = lambda: accepted["guessed"]
     return residuals, jacobian
+
+
+class SteppedOnError(Exception):
+    """least_squares took a step from a Jacobian :func:`warm_problem` guessed it would not need."""
+
+
+def warm_refit(fun, x0, f0, j0, lo, hi, **options) -> np.ndarray:
+    """The minimum x of ``least_squares(fun, x0, method="trf", **options)`` for a problem whose
+    residuals ``f0`` and Jacobian ``j0`` at x0 are known (:func:`warm_problem`), bit for bit,
+    without the Jacobian at the point where the solver stops (a bootstrap refit's; a typical
+    3-parameter refit takes 5 model evaluations instead of 8).
+
+    scipy's trf computes the Jacobian after every accepted step, the last one's too, whose step
+    passed the termination test (``check_termination``: dF < ftol F with a step quality ratio
+    above 0.25, or |dx| < xtol (xtol + |x|)); x does not depend on that Jacobian (``sol.jac``
+    and ``sol.grad`` do, which a refit does not use). With the linear loss the test's cost
+    0.5 |f|^2 and step are known from the residuals, the ratio is not: where the rest of the
+    test passes, the Jacobian is guessed unneeded. The guess is checked: if least_squares goes on
+    (the ratio was at most 0.25) or ends otherwise than by that test (status other than 2, 3 or
+    4), it is run again without guessing. Robust losses are run without guessing.
+    """
+    from scipy.optimize import least_squares
+
+    linear = options.get("loss", "linear") == "linear"
+    for stop in ((options.get("ftol", 1e-8), options.get("xtol", 1e-8)) if linear else None, None):
+        residuals, jacobian = warm_problem(fun, x0, f0, j0, lo, hi, stop=stop)
+        try:
+            sol = least_squares(residuals, x0, jac=jacobian, method="trf", **options)
+        except SteppedOnError:
+            continue
+        if stop is None or not jacobian.guessed() or sol.status in (2, 3, 4):
+            return sol.x
+    raise AssertionError("unreachable: the run without guessing returns")  # pragma: no cover
 
 
 #: Most distinct currents for which :func:`pressure_model` evaluates each current apart.
