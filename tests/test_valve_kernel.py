@@ -222,6 +222,34 @@ def test_cached_constants_die_with_their_design(kang):
     assert ref() is None
 
 
+def test_identity_cache_is_per_object_and_arguments_and_never_stale():
+    """mrshock._cache.by_identity: one value per (live object, arguments); an object that dies
+    takes its values with it, and new objects (maybe at reused ids) get their own."""
+    import gc
+
+    from mrshock._cache import by_identity
+
+    class Box:
+        def __init__(self, n):
+            self.n = n
+
+    calls = []
+
+    @by_identity
+    def value(obj, add=0, *, times=1):
+        calls.append((obj.n, add, times))
+        return (obj.n + add) * times
+
+    boxes = [Box(n) for n in range(500)]
+    assert [value(b, 1) for b in boxes] == [n + 1 for n in range(500)]
+    assert [value(b, 1) for b in boxes] == [n + 1 for n in range(500)] and len(calls) == 500
+    assert value(boxes[3], 1, times=2) == 8 and value(boxes[3]) == 3 and len(calls) == 502
+    del boxes
+    gc.collect()
+    fresh = [Box(1000 + n) for n in range(500)]
+    assert [value(b, 1) for b in fresh] == [1001 + n for n in range(500)]
+
+
 def test_free_cores_is_a_core_count_and_obeys_the_cap(monkeypatch):
     import os
 

@@ -13,21 +13,28 @@ import weakref
 
 
 def by_identity(fn):
-    """Cache ``fn(obj, *args, **kwargs)`` per object identity and (hashable) arguments."""
+    """Cache ``fn(obj, *args, **kwargs)`` per object identity and (hashable) arguments.
+
+    One entry per live object (its weak reference and its values by arguments): the entry goes
+    when the object does, in constant time whatever the number of live objects (a fit's model
+    builds and drops a design per parameter step; a sweep may hold thousands)."""
     table: dict = {}
 
     def forget(ref, oid):
-        for key in [key for key, (r, _) in table.items() if key[0] == oid and r is ref]:
-            del table[key]
+        entry = table.get(oid)
+        if entry is not None and entry[0] is ref:
+            del table[oid]
 
     @functools.wraps(fn)
     def cached(obj, *args, **kwargs):
-        key = (id(obj), *args, *sorted(kwargs.items())) if kwargs else (id(obj), *args)
-        hit = table.get(key)
-        if hit is not None and hit[0]() is obj:
-            return hit[1]
-        value = fn(obj, *args, **kwargs)
-        table[key] = (weakref.ref(obj, functools.partial(forget, oid=id(obj))), value)
+        key = (*args, *sorted(kwargs.items())) if kwargs else args
+        entry = table.get(id(obj))
+        if entry is None or entry[0]() is not obj:
+            entry = table[id(obj)] = (weakref.ref(obj, functools.partial(forget, oid=id(obj))), {})
+        values = entry[1]
+        if key in values:
+            return values[key]
+        value = values[key] = fn(obj, *args, **kwargs)
         return value
 
     return cached
