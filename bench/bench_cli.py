@@ -6,13 +6,16 @@ Each command runs as its own process, warm (file cache, numba cache and bytecode
 first run), best of N, wall and CPU time (user + sys of the child: on a shared machine CPU time is
 the steadier number). Baseline measured in the same run: ``mrshock --help`` (Python, numpy,
 typer), the floor a command cannot go below, and, with ``--baseline-src DIR``, the same commands
-with another source tree first on the path (e.g. main's, for before/after).
+with another source tree first on the path (e.g. main's, for before/after), the two trees
+alternating run by run (a change of the machine's load falls on both alike; the CLI's CPU time
+moves by +-0.3 s between runs on a shared machine, more than a change of a few percent).
 Bytecode: the children write and read their ``.pyc`` files under a temporary
 ``PYTHONPYCACHEPREFIX``, even where the environment sets ``PYTHONDONTWRITEBYTECODE`` (an installed
 package has its bytecode; without it every run compiles mrshock's source again, 0.06 s of ``fit``).
 Aims (issue 14): curve, check, losses --method handbook <= 0.5 s; fit <= 1.5 s.
 
 Run:  .venv/bin/python bench/bench_cli.py [--repeats 5] [--baseline-src ../main/src]
+          [--commands fit-readme ...]
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -42,21 +46,32 @@ FIT_LIBRARIES = (
 MAIN = "import sys; from mrshock.cli import main; sys.exit(main())"
 
 
-def run(src, args, repeats, pycache, code=MAIN):
+def once(src, args, pycache, code=MAIN):
+    """(wall, CPU) [s] of one child process running ``code`` with ``src`` first on the path."""
     env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(pycache))
     env.pop("PYTHONDONTWRITEBYTECODE", None)
-    exe = [sys.executable, "-c", code]
-    walls, cpus = [], []
-    for _ in range(repeats + 1):  # the first run warms the caches
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        t = time.perf_counter()
-        p = subprocess.run([*exe, *args], env=env, capture_output=True, text=True)
-        walls.append(time.perf_counter() - t)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-        if p.returncode not in (0, 1):
-            raise SystemExit(f"{' '.join(args)} failed:\n{p.stderr[-500:]}")
-    return min(walls[1:]), min(cpus[1:])
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    p = subprocess.run([sys.executable, "-c", code, *args], env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode not in (0, 1):
+        raise SystemExit(f"{' '.join(args)} failed:\n{p.stderr[-500:]}")
+    return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+
+
+def run(trees, args, repeats, pycache, code=MAIN):
+    """tree -> (best wall, best CPU, CPU of each run) of ``repeats`` warm runs, the trees
+    alternating run by run (so that a change of the machine's load falls on both alike: their
+    ratio run by run is the steadier number); a first run each warms the caches."""
+    times = {tree: [] for tree in trees}
+    for _ in range(repeats + 1):
+        for tree, src in trees.items():
+            times[tree].append(once(src, args, pycache, code))
+    return {
+        tree: (min(w for w, _ in t[1:]), min(c for _, c in t[1:]), [c for _, c in t[1:]])
+        for tree, t in times.items()
+    }
 
 
 def traces(folder):
@@ -86,6 +101,9 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--baseline-src", type=Path, default=None)
+    parser.add_argument(
+        "--commands", nargs="+", default=None, help="only these (and help), e.g. fit-readme"
+    )
     opts = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         files = traces(tmp)
@@ -118,34 +136,48 @@ def main():
         trees = {"this tree": SRC}
         if opts.baseline_src:
             trees["baseline"] = opts.baseline_src.resolve()
-        results = {
-            (tree, name): run(src, args, opts.repeats, Path(tmp) / "pycache")
-            for name, args in commands.items()
-            for tree, src in trees.items()
-        }
-        libraries = run(SRC, [], opts.repeats, Path(tmp) / "pycache", FIT_LIBRARIES)[1]
+        if opts.commands:
+            unknown = set(opts.commands) - set(commands)
+            if unknown:
+                raise SystemExit(f"unknown commands {sorted(unknown)}: one of {list(commands)}")
+            commands = {n: a for n, a in commands.items() if n == "help" or n in opts.commands}
+        results = {}
+        for name, args in commands.items():
+            for tree, best in run(trees, args, opts.repeats, Path(tmp) / "pycache").items():
+                results[tree, name] = best
+        this = {"this tree": SRC}
+        libraries = run(this, [], opts.repeats, Path(tmp) / "pycache", FIT_LIBRARIES)["this tree"][
+            1
+        ]
     print(f"CLI start-up, best of {opts.repeats} warm runs: wall [s] / CPU [s]")
     head = "".join(f"{tree:>22}" for tree in trees)
-    print(f"  {'command':<10}{head}{'this / baseline':>18}{'aim':>7}")
+    print(f"  {'command':<10}{head}{'this / baseline best (median pair)':>38}{'aim':>7}")
     for name in commands:
         cells = "".join(
             f"{results[tree, name][0]:11.3f}{results[tree, name][1]:11.3f}" for tree in trees
         )
-        ratio = (
-            f"{results['this tree', name][1] / results['baseline', name][1]:17.2f}x"
-            if opts.baseline_src
-            else " " * 18
-        )
+        ratio = " " * 38
+        if opts.baseline_src:
+            pairs = [
+                a / b for a, b in zip(results["this tree", name][2], results["baseline", name][2])
+            ]
+            best = results["this tree", name][1] / results["baseline", name][1]
+            ratio = f"{best:29.2f}x ({statistics.median(pairs):.2f}x)"
         aim = f"{AIMS[name]:6.1f}" if name in AIMS else "      "
         print(f"  {name:<10}{cells}{ratio}{aim}")
     floor = results["this tree", "help"][1]
     print(f"  floor (--help: Python, numpy, typer): {floor:.3f} s CPU; commands above it:")
     for name in AIMS:
-        print(f"    {name:<8} +{results['this tree', name][1] - floor:.3f} s CPU")
+        if name in commands:
+            print(f"    {name:<8} +{results['this tree', name][1] - floor:.3f} s CPU")
+    above = ", ".join(
+        f"{name} +{results['this tree', name][1] - libraries:.3f} s"
+        for name in ("fit", "fit-readme")
+        if name in commands
+    )
     print(
-        f"  fit's third-party imports alone ({FIT_LIBRARIES[7:]}): {libraries:.3f} s CPU; "
-        f"fit +{results['this tree', 'fit'][1] - libraries:.3f} s, "
-        f"fit-readme +{results['this tree', 'fit-readme'][1] - libraries:.3f} s above them"
+        f"  fit's third-party imports alone ({FIT_LIBRARIES[7:]}): {libraries:.3f} s CPU"
+        + (f"; {above} above them" if above else "")
     )
 
 
