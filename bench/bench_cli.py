@@ -15,7 +15,7 @@ package has its bytecode; without it every run compiles mrshock's source again, 
 Aims (issue 14): curve, check, losses --method handbook <= 0.5 s; fit <= 1.5 s.
 
 Run:  .venv/bin/python bench/bench_cli.py [--repeats 5] [--baseline-src ../main/src]
-          [--commands fit-readme ...]
+          [--commands fit-readme ...] [--instructions]
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -43,6 +44,8 @@ FIT_LIBRARIES = (
     "import numpy, typer._adapters, scipy.optimize, scipy.special, tomlkit, matplotlib.figure, "
     "matplotlib.backends.backend_agg"
 )
+#: ... and mrshock's modules on the drop-test fit path (for the instruction count of the imports).
+FIT_MODULES = "; import mrshock.cli, mrshock.identification, mrshock.analysis.velocity"
 MAIN = "import sys; from mrshock.cli import main; sys.exit(main())"
 
 
@@ -58,6 +61,23 @@ def once(src, args, pycache, code=MAIN):
     if p.returncode not in (0, 1):
         raise SystemExit(f"{' '.join(args)} failed:\n{p.stderr[-500:]}")
     return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+
+
+def instructions(src, args, pycache, folder, code=MAIN) -> int:
+    """Instructions executed by one child (valgrind's callgrind, ``OPENBLAS_NUM_THREADS=1``):
+    the count a machine's load does not move, unlike its CPU time (about 50x slower to run)."""
+    out = Path(folder) / f"callgrind.{os.getpid()}.{time.monotonic_ns()}"
+    env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(pycache))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["OPENBLAS_NUM_THREADS"] = "1"
+    tool = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"]
+    p = subprocess.run([*tool, sys.executable, "-c", code, *args], env=env, capture_output=True)
+    if p.returncode not in (0, 1):
+        raise SystemExit(f"callgrind of {' '.join(args)} failed:\n{p.stderr[-500:]}")
+    for line in out.read_text().splitlines():
+        if line.startswith("summary:"):
+            return int(line.split()[1])
+    raise SystemExit(f"no instruction count in {out}")
 
 
 def run(trees, args, repeats, pycache, code=MAIN):
@@ -104,6 +124,11 @@ def main():
     parser.add_argument(
         "--commands", nargs="+", default=None, help="only these (and help), e.g. fit-readme"
     )
+    parser.add_argument(
+        "--instructions",
+        action="store_true",
+        help="also count fit-readme's instructions per tree, and its imports' (valgrind, minutes)",
+    )
     opts = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         files = traces(tmp)
@@ -146,6 +171,14 @@ def main():
             for tree, best in run(trees, args, opts.repeats, Path(tmp) / "pycache").items():
                 results[tree, name] = best
         this = {"this tree": SRC}
+        counts = {}
+        if opts.instructions and shutil.which("valgrind") and "fit-readme" in commands:
+            pyc = Path(tmp) / "pycache"
+            for tree, src in trees.items():
+                counts[tree] = instructions(src, commands["fit-readme"], pyc, tmp)
+            counts["imports"] = instructions(SRC, [], pyc, tmp, FIT_LIBRARIES + FIT_MODULES)
+        elif opts.instructions:
+            print("instructions not counted (they need valgrind and fit-readme)")
         libraries = run(this, [], opts.repeats, Path(tmp) / "pycache", FIT_LIBRARIES)["this tree"][
             1
         ]
@@ -179,6 +212,20 @@ def main():
         f"  fit's third-party imports alone ({FIT_LIBRARIES[7:]}): {libraries:.3f} s CPU"
         + (f"; {above} above them" if above else "")
     )
+    if counts:
+        line = ", ".join(f"{tree} {counts[tree] / 1e9:.3f}e9" for tree in trees)
+        if opts.baseline_src:
+            line += f" ({counts['this tree'] / counts['baseline']:.3f}x)"
+        work = counts["this tree"] - counts["imports"]
+        print(
+            f"  fit-readme instructions: {line}; its imports (the libraries and mrshock's "
+            f"modules) {counts['imports'] / 1e9:.3f}e9, the rest {work / 1e9:.3f}e9"
+            + (
+                f" ({work / (counts['baseline'] - counts['imports']):.3f}x the baseline's rest)"
+                if opts.baseline_src
+                else ""
+            )
+        )
 
 
 if __name__ == "__main__":

@@ -553,16 +553,17 @@ def warm_refit(fun, x0, f0, j0, lo, hi, **options) -> np.ndarray:
     """
     from scipy.optimize import least_squares
 
-    linear = options.get("loss", "linear") == "linear"
-    for stop in ((options.get("ftol", 1e-8), options.get("xtol", 1e-8)) if linear else None, None):
+    if options.get("loss", "linear") == "linear":
+        stop = (options.get("ftol", 1e-8), options.get("xtol", 1e-8))
         residuals, jacobian = warm_problem(fun, x0, f0, j0, lo, hi, stop=stop)
         try:
             sol = least_squares(residuals, x0, jac=jacobian, method="trf", **options)
+            if not jacobian.guessed() or sol.status in (2, 3, 4):
+                return sol.x
         except SteppedOnError:
-            continue
-        if stop is None or not jacobian.guessed() or sol.status in (2, 3, 4):
-            return sol.x
-    raise AssertionError("unreachable: the run without guessing returns")  # pragma: no cover
+            pass
+    residuals, jacobian = warm_problem(fun, x0, f0, j0, lo, hi)
+    return least_squares(residuals, x0, jac=jacobian, method="trf", **options).x
 
 
 #: Most distinct currents for which :func:`pressure_model` evaluates each current apart.
