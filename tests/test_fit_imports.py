@@ -62,3 +62,26 @@ def test_fit_results_are_the_same_with_scipys_blas_on_one_thread_or_two(tmp_path
             (tmp_path / threads / "fit.residuals.png").read_bytes(),
         )
     assert outputs["default"] == outputs["2"]
+
+
+def test_the_command_lines_own_process_skips_the_collectors_last_walks_at_exit():
+    """Issue 14: ``mrshock`` run on its own argv freezes the objects out of the garbage collector
+    at exit (the interpreter's last collections would walk them all: 0.15-0.2 s of a fit's CPU),
+    after the command has printed and written everything; a call of ``main`` with arguments, in
+    a process that goes on, registers nothing."""
+    from mrshock import cli
+
+    code = (
+        "import atexit, gc, sys; from mrshock.cli import main; "
+        "atexit.register(lambda: print('frozen at exit:', gc.get_freeze_count() > 0)); "
+        "sys.exit(main())"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code, "check", "kang2021"], capture_output=True, text=True
+    )
+    assert proc.returncode in (0, 1), proc.stderr
+    lines = proc.stdout.strip().splitlines()
+    assert lines[-1] == "frozen at exit: True" and len(lines) > 1  # check's report came first
+    before = list(cli._FREEZE_AT_EXIT)
+    assert cli.main(["check", "kang2021"]) in (0, 1)
+    assert cli._FREEZE_AT_EXIT == before

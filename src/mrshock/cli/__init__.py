@@ -182,16 +182,39 @@ def crash_log(exc: BaseException, argv: list[str]) -> Path | None:
     return None
 
 
+def freeze_at_exit() -> None:
+    """At the interpreter's exit, freeze the objects alive out of the cyclic garbage collector
+    (``gc.freeze``, registered with atexit once per process): the collections that finalize the
+    interpreter would otherwise walk every object the command's libraries made, only to free
+    what the end of the process frees anyway: 0.15-0.2 s of CPU after a ``fit``, 0.01-0.02 s
+    with it. The atexit handlers still run (files are written and closed by then); :func:`main`
+    calls this only when it runs the process's own command line (``sys.argv``: the ``mrshock``
+    script), never for a caller that passes its arguments in-process."""
+    import atexit
+    import gc
+
+    if not _FREEZE_AT_EXIT:
+        atexit.register(gc.freeze)
+        _FREEZE_AT_EXIT.append(True)
+
+
+_FREEZE_AT_EXIT: list = []
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point: run the app; every error becomes one line on stderr and an exit status.
 
     Exit status: 0 done; 1 a check failed, a solver failed (one line) or an unexpected error (its
-    traceback in a log file); 2 bad input or bad usage.
+    traceback in a log file); 2 bad input or bad usage. With ``argv`` None (the process's own
+    command line, the ``mrshock`` script) the process's exit skips the garbage collector's last
+    walks (:func:`freeze_at_exit`).
     """
     import warnings
 
     from ..errors import MrshockError, SolverError
 
+    if argv is None:
+        freeze_at_exit()
     args = list(sys.argv[1:] if argv is None else argv)
     _ARGV[:] = args
 
