@@ -44,6 +44,9 @@ FIT_LIBRARIES = (
     "import numpy, typer._adapters, scipy.optimize, scipy.special, tomlkit, matplotlib.figure, "
     "matplotlib.backends.backend_agg"
 )
+#: The floor's child ends as mrshock's own process does (:func:`mrshock.cli.freeze_at_exit`: the
+#: collector's last walks at exit skipped), so that it is compared with the commands alike.
+AT_EXIT = "import atexit, gc; atexit.register(gc.freeze); "
 #: ... and mrshock's modules on the drop-test fit path (for the instruction count of the imports).
 FIT_MODULES = "; import mrshock.cli, mrshock.identification, mrshock.analysis.velocity"
 MAIN = "import sys; from mrshock.cli import main; sys.exit(main())"
@@ -176,12 +179,14 @@ def main():
             pyc = Path(tmp) / "pycache"
             for tree, src in trees.items():
                 counts[tree] = instructions(src, commands["fit-readme"], pyc, tmp)
-            counts["imports"] = instructions(SRC, [], pyc, tmp, FIT_LIBRARIES + FIT_MODULES)
+            counts["imports"] = instructions(
+                SRC, [], pyc, tmp, AT_EXIT + FIT_LIBRARIES + FIT_MODULES
+            )
         elif opts.instructions:
             print("instructions not counted (they need valgrind and fit-readme)")
-        libraries = run(this, [], opts.repeats, Path(tmp) / "pycache", FIT_LIBRARIES)["this tree"][
-            1
-        ]
+        libraries = run(this, [], opts.repeats, Path(tmp) / "pycache", AT_EXIT + FIT_LIBRARIES)[
+            "this tree"
+        ][1]
     print(f"CLI start-up, best of {opts.repeats} warm runs: wall [s] / CPU [s]")
     head = "".join(f"{tree:>22}" for tree in trees)
     print(f"  {'command':<10}{head}{'this / baseline best (median pair)':>38}{'aim':>7}")
