@@ -192,7 +192,19 @@ class Design:
         """``update(values)``: the same design as ``self.updated(dict(zip(paths, values)))``,
         faster for the same fields changed many times (:func:`mrshock.schema.updater`; a fit's
         model, one design per parameter step). Handbook losses and ``fluid.temperature``, which
-        :meth:`updated` turns into other changes, go through :meth:`updated` at every call."""
+        :meth:`updated` turns into other changes, go through :meth:`updated` at every call.
+
+        Parameters
+        ----------
+        paths : sequence of str
+            Dotted paths, e.g. ``("fluid.plastic_viscosity", "losses.orifice_compression")``.
+
+        Returns
+        -------
+        callable
+            ``update(values)`` -> Design; values SI [unit of each field], in the order of
+            ``paths``.
+        """
         paths = tuple(paths)
         if self.losses.kind != "numbers" or "fluid.temperature" in paths:
             return lambda values: self.updated(dict(zip(paths, values)))

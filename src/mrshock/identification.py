@@ -550,6 +550,22 @@ def warm_refit(fun, x0, f0, j0, lo, hi, **options) -> np.ndarray:
     test passes, the Jacobian is guessed unneeded. The guess is checked: if least_squares goes on
     (the ratio was at most 0.25) or ends otherwise than by that test (status other than 2, 3 or
     4), it is run again without guessing. Robust losses are run without guessing.
+
+    Parameters
+    ----------
+    fun : callable
+        x -> residuals [unit of the data], e.g. Pa.
+    x0, f0, j0 : ndarray
+        Start [SI per parameter], its residuals and Jacobian.
+    lo, hi : ndarray
+        Bounds of x [SI per parameter].
+    **options
+        least_squares' (bounds, x_scale, loss, f_scale, max_nfev, ftol, xtol, ...).
+
+    Returns
+    -------
+    ndarray
+        The minimum x [SI per parameter], least_squares' own.
     """
     from scipy.optimize import least_squares
 

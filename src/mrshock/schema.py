@@ -536,6 +536,19 @@ def updater(obj, paths) -> Callable:
     and such values. Once the paths passed, a call with plain values (numbers in SI, a curve)
     makes each nested record by ``dataclasses.replace`` as :func:`updated` does, so every
     record's own checks (``__post_init__``: limits, bounds, warnings) run on it alike.
+
+    Parameters
+    ----------
+    obj : dataclass
+        The record changed (a Design, a rig, ...).
+    paths : sequence of str
+        Dotted paths of the fields changed (``"fluid.plastic_viscosity"``), in the order of the
+        values.
+
+    Returns
+    -------
+    callable
+        ``update(values)`` -> the updated record; values SI [unit of each field].
     """
     paths = tuple(paths)
     tree: dict = {}

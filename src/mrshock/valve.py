@@ -736,9 +736,22 @@ def valve_point_compression(stroke_velocity, yield_stress, k):
     case. For the numpy path, whose arrays would otherwise carry both cases at every point: a
     fit to compression windows (the paper's, and ``mrshock fit``'s default) evaluates only these.
 
-    ``stroke_velocity`` [m/s] > 0 everywhere (the caller checks); ``yield_stress`` tau_y [Pa];
-    ``k`` a :class:`~mrshock.hydraulics.ValveConstants`. Each number takes valve_point's
-    operations on the compression branch, so the values are equal bit for bit (tested).
+    Each number takes valve_point's operations on the compression branch, so the values are
+    equal bit for bit (tested).
+
+    Parameters
+    ----------
+    stroke_velocity : ndarray
+        s_dot [m/s], > 0 everywhere (the caller checks).
+    yield_stress : float or ndarray
+        tau_y [Pa] in the poles, broadcasting with the velocity.
+    k : ValveConstants
+        The design's constants (:func:`mrshock.hydraulics.valve_constants`).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        P1 - P2 [Pa] (Eq 15) and Q_o = Q [m^3/s] (Eq 5).
     """
     q = flow_rate_eq5(k.D1, stroke_velocity)
     numerator, denominator = yang_c_fraction(k.mu, q, k.D_o, k.t_o, yield_stress)
