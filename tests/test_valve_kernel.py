@@ -5,6 +5,7 @@ designs and every broadcast layout; and the small-call shortcuts give the same n
 from __future__ import annotations
 
 import math
+from unittest import mock
 
 import numpy as np
 import pytest
@@ -221,6 +222,34 @@ def test_cached_constants_die_with_their_design(kang):
     assert ref() is None
 
 
+def test_identity_cache_is_per_object_and_arguments_and_never_stale():
+    """mrshock._cache.by_identity: one value per (live object, arguments); an object that dies
+    takes its values with it, and new objects (maybe at reused ids) get their own."""
+    import gc
+
+    from mrshock._cache import by_identity
+
+    class Box:
+        def __init__(self, n):
+            self.n = n
+
+    calls = []
+
+    @by_identity
+    def value(obj, add=0, *, times=1):
+        calls.append((obj.n, add, times))
+        return (obj.n + add) * times
+
+    boxes = [Box(n) for n in range(500)]
+    assert [value(b, 1) for b in boxes] == [n + 1 for n in range(500)]
+    assert [value(b, 1) for b in boxes] == [n + 1 for n in range(500)] and len(calls) == 500
+    assert value(boxes[3], 1, times=2) == 8 and value(boxes[3]) == 3 and len(calls) == 502
+    del boxes
+    gc.collect()
+    fresh = [Box(1000 + n) for n in range(500)]
+    assert [value(b, 1) for b in fresh] == [1001 + n for n in range(500)]
+
+
 def test_free_cores_is_a_core_count_and_obeys_the_cap(monkeypatch):
     import os
 
@@ -369,3 +398,29 @@ def test_kernel_cache_folder_does_not_depend_on_what_was_imported_before():
         "assert _jit._cache_dir(valve.valve_points) == a, a\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+@SETTINGS
+@given(designs(), LOSSES, st.integers(0, 2**31), st.sampled_from([(), (3, 1)]))
+def test_compression_only_numpy_path_is_valve_points_numbers_to_the_bit(d, losses, seed, i_shape):
+    """Issue 14: where every speed is positive (a fit to compression windows), the numpy path runs
+    valve_point_compression, valve_point's compression case alone: the same bits, as valve_point
+    on the same arrays gives, for positive speeds from 1e-12 to 30 m/s at one current or a column
+    of currents; the public function returns them (a fresh array, not aliasing the input)."""
+    rng = np.random.default_rng(seed)
+    v = np.concatenate([[1e-12, 1e-6, 30.0], np.exp(rng.uniform(-12.0, 3.0, 200))])
+    currents = np.array([0.0, 0.3, 1.5]).reshape(i_shape) if i_shape else 0.3
+    tau = d.yield_stress_at_current(currents)
+    k = valve_constants(d, losses)
+    both = valve_point(v, tau, k)
+    alone = valve.valve_point_compression(v, tau, k)
+    for a, b in zip(alone, both):
+        assert np.array_equal(np.broadcast_to(a, np.shape(b)), b)
+    with mock.patch.object(valve, "_use_kernel", lambda points, *_: False):  # the numpy path
+        got = mrshock.pressure_drop(d, v, currents, losses)
+        force = mrshock.damping_force(d, v, currents, losses)
+        split = mrshock.flow_split(d, v, currents, losses)
+    assert np.array_equal(split.orifice, both[1])
+    assert np.array_equal(split.bypass, flow_rate_eq5(k.D1, v) - both[1])
+    assert np.array_equal(got, both[0]) and not np.may_share_memory(got, v)
+    assert np.array_equal(force, valve.damping_force_eq3(k.D1, both[0]))
