@@ -245,6 +245,44 @@ def test_fit_findings_name_a_bound_and_a_unit_slip(kang, truth_design):
     assert any(f[0] == "error" for f in slip.findings), slip.findings
 
 
+def test_bootstrap_interval_on_a_bound_is_a_finding():
+    """A block-bootstrap interval of a parameter that is inside its bounds but whose resamples
+    reach a bound is a warning naming the parameter and the bound (the interval with model error
+    is then the spread to that bound, not a measure); an interval inside is none. Judged on the
+    bound's own scale, as the fit's on-bound test."""
+    from mrshock.identification import fit_findings
+
+    iv = {
+        "values": {"mu": 0.288, "tau0": 222.0},
+        "ci": {"mu": (0.278, 0.298), "tau0": (176.0, 269.0)},
+        "correlation": np.eye(2),
+    }
+    test = {"structured": False}
+    lo, hi = np.array([1e-4, 0.0]), np.array([100.0, 1e5])
+    boot = {"mu": (1e-4, 0.293), "tau0": (208.0, 312.0)}
+    _, found = fit_findings("fit", ["mu", "tau0"], iv, lo, hi, 1.0, 10.0, "Pa", test, boot)
+    codes = [(f[0], f[1]) for f in found]
+    assert codes == [("warning", "fit-bootstrap-bound")]
+    assert "mu" in found[0][2] and "0.0001" in found[0][2]
+    inside = {"mu": (0.27, 0.3), "tau0": (208.0, 312.0)}
+    assert fit_findings("fit", ["mu", "tau0"], iv, lo, hi, 1.0, 10.0, "Pa", test, inside)[1] == []
+    top = {"mu": (0.27, 100.0), "tau0": (208.0, 312.0)}
+    found = fit_findings("fit", ["mu", "tau0"], iv, lo, hi, 1.0, 10.0, "Pa", test, top)[1]
+    assert [f[1] for f in found] == ["fit-bootstrap-bound"] and "bound 100" in found[0][2]
+
+
+def test_identify_takes_a_design_name_and_checks_the_bootstrap_count(kang, truth_design):
+    """identify resolves a built-in design's name as the CLI does (the same fit as with the
+    design object), and refuses a resample count that is not a whole number >= 0 before any
+    work, naming it."""
+    tr = _traces(truth_design, Noise())[2]
+    v = [tr.stroke_velocity]
+    assert identify("kang2021", tr, velocities=v).values == identify(kang, tr, velocities=v).values
+    for bad in (-1, 2.5, True, "10"):
+        with pytest.raises(InputError, match="bootstrap"):
+            identify(kang, tr, velocities=v, bootstrap=bad)
+
+
 def test_default_parameters_add_k_oc_where_the_minor_loss_matters(kang, truth_design):
     """k_oc joins mu and tau_0 where the minor loss C2 Q^2 (Eq 11) is at least 10 % of the
     model's pressure drop at the peak compression speed: at 2.39 m/s it is (about half), at

@@ -40,6 +40,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._figures import new_figure, save_figure
+from .design import as_design
 from .errors import InputError
 from .results import Result, derived, quantity
 from .valve import pressure_drop
@@ -347,6 +348,8 @@ def identify(
     from .analysis.velocity import estimate_velocity
     from .inputs import loss_model
 
+    design = as_design(design)
+    bootstrap = resample_count(bootstrap)
     loss_model(losses)
     if loss not in ("linear", "soft_l1", "huber", "cauchy", "arctan"):
         raise InputError("loss", loss, '"linear", "soft_l1", "huber", "cauchy" or "arctan"')
@@ -449,7 +452,7 @@ def identify(
     test = residual_test(sol.fun, blk)
     rms = float(np.sqrt(np.mean(sol.fun**2)))
     on_bound, findings = fit_findings(
-        "fit", names, fitted, lo, hi, rms, float(np.sqrt(np.mean(meas**2))), "Pa", test
+        "fit", names, fitted, lo, hi, rms, float(np.sqrt(np.mean(meas**2))), "Pa", test, boot
     )
     return Identification(
         params=names,
@@ -748,12 +751,15 @@ def residual_test(r: np.ndarray, block: np.ndarray) -> dict:
     }
 
 
-def fit_findings(key, names, iv, lo, hi, rms, scale, unit, test) -> tuple[list, list]:
+def fit_findings(key, names, iv, lo, hi, rms, scale, unit, test, boot=None) -> tuple[list, list]:
     """The physical checks of a fit: (parameters on a bound, findings).
 
     Findings are (severity, code, message): "fit-bound" (a parameter on its bound: an error, a
     warning where the bound is 0, a legitimate physical limit such as tau_0 = 0 Pa),
     "fit-interval" (an interval half-width above ten times its value: not identified),
+    "fit-bootstrap-bound" (a warning: the block-bootstrap interval ``boot`` of a parameter inside
+    its bounds reaches one: some resamples of the blocks do not place it, so the interval with
+    model error is the bootstrap's spread to that bound, not a measure of it),
     "fit-residual" (the RMS residual above the RMS of the data: a unit slip or a model that does
     not describe the data), "fit-correlation" (|r| > 0.99: two parameters not separately
     identified) and "residual-structure" (a warning: the runs test of :func:`residual_test`).
@@ -774,6 +780,21 @@ def fit_findings(key, names, iv, lo, hi, rms, scale, unit, test) -> tuple[list, 
                         "fit-bound",
                         f"{key}: {p} = {x:.4g} lies on its bound {edge:g} of [{a:g}, {b:g}]: "
                         "the data do not place it inside",
+                    )
+                )
+                break
+    for p, a, b in zip(names, lo, hi):
+        if p in on_bound or p not in (boot or {}):
+            continue
+        for edge, reached in ((a, boot[p][0]), (b, boot[p][1])):
+            if np.isfinite(edge) and abs(reached - edge) <= 1e-6 * max(1.0, abs(edge)):
+                findings.append(
+                    (
+                        "warning",
+                        "fit-bootstrap-bound",
+                        f"{key}: the bootstrap interval of {p} ({boot[p][0]:.4g} to "
+                        f"{boot[p][1]:.4g}) reaches its bound {edge:g}: some resamples of the "
+                        "blocks do not place it (more tests, at other speeds or currents, do)",
                     )
                 )
                 break
@@ -870,6 +891,13 @@ def hull(ci: dict, ci_bootstrap: dict) -> dict:
         c, d = ci_bootstrap.get(p, (a, b))
         out[p] = (min(a, c), max(b, d))
     return out
+
+
+def resample_count(n) -> int:
+    """The number of bootstrap resamples ``n`` as an int, checked: a whole number >= 0."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 0:
+        raise InputError("bootstrap", n, "a whole number of resamples >= 0 (0: none)")
+    return int(n)
 
 
 def block_bootstrap(refit, names, block, n: int, rng, confidence: float) -> dict:

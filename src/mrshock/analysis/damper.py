@@ -813,12 +813,14 @@ def identify_damper(
         current_value,
         fit_findings,
         parameter_name,
+        resample_count,
         residual_test,
         traces_of_kind,
     )
     from .compare import Window
     from .velocity import estimate_velocity
 
+    bootstrap = resample_count(bootstrap)
     valve = _valve(valve)
     if grouping not in GROUPINGS:
         raise InputError("grouping", grouping, f"one of {list(GROUPINGS)}")
@@ -937,7 +939,7 @@ def identify_damper(
         )
         rms = float(np.sqrt(np.mean(resid * resid)))
         on_bound, findings = fit_findings(
-            key, names, iv, lo, hi, rms, float(np.sqrt(np.mean(meas * meas))), "N", test
+            key, names, iv, lo, hi, rms, float(np.sqrt(np.mean(meas * meas))), "N", test, boot
         )
         fits.append(
             GroupFit(
